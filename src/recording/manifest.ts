@@ -12,8 +12,15 @@
 import type { Vec3 } from '../math/vec3.js';
 import type { Rgb } from '../radiometry/rgb.js';
 
-/** The `version` this code reads and writes. */
-export const RECORDING_FORMAT_VERSION = 1;
+/**
+ * The newest `version` this code reads and writes. Version 2 is version 1 plus image patches
+ * (`image_patches`, `frames[].patch_offsets_px`): a version 1 manifest is a valid version 2 one
+ * with its version changed, and writers write 1 when they use nothing of 2.
+ */
+export const RECORDING_FORMAT_VERSION = 2;
+/** Every `version` this code reads. */
+export const RECORDING_FORMAT_VERSIONS: readonly RecordingFormatVersion[] = Object.freeze([1, 2]);
+export type RecordingFormatVersion = 1 | 2;
 /** The `format` tag of every recording manifest. */
 export const RECORDING_FORMAT = 'lumbra-recording';
 /** The manifest's file name inside a recording folder. */
@@ -75,6 +82,22 @@ export interface RecordingPatch {
   /** V_s, the visible fraction of the sky dome, in [0, 1]; readers default to 1. */
   sky_visibility?: number;
   shape: PatchShape;
+}
+
+/**
+ * An image patch (version 2): a region drawn on the frames, in pixels, for sessions without a
+ * tracked pose (the app's camera mode). It lies on the ground plane: its outward normal is
+ * `ground_plane.normal`. In frame i it covers `outline_px` moved by that frame's
+ * `patch_offsets_px[id]` (where the app's tracker found it), or `outline_px` as it is when the
+ * frame gives no offsets.
+ */
+export interface RecordingImagePatch {
+  id: string;
+  label: PatchLabel;
+  pair: string;
+  sky_visibility?: number;
+  /** 3–64 points [u, v], pixels from the frame's top-left corner, in order around a convex outline. */
+  outline_px: [number, number][];
 }
 
 /** The video that holds the frames, when they are not image files. */
@@ -144,19 +167,28 @@ export interface RecordingFrame {
   /** From the ground toward the sun, world coordinates (ground-truth generators know it). */
   sun_direction_world?: Vec3;
   ground_truth?: RecordingGroundTruth;
+  /**
+   * Version 2: per image patch id, how far its outline had moved in this frame, [du, dv] pixels,
+   * or null when it was not found in this frame (not yet tapped, or the tracker lost it). An
+   * image patch without an entry in a frame that has this field is not measured in that frame.
+   */
+  patch_offsets_px?: Record<string, [number, number] | null>;
 }
 
 export interface RecordingManifest {
   $schema?: string;
   format: typeof RECORDING_FORMAT;
-  version: typeof RECORDING_FORMAT_VERSION;
+  version: RecordingFormatVersion;
   description?: string;
   app?: RecordingApp;
   location: RecordingLocation;
   /** Degrees: the rotation about +y that takes true north to the world's −z (0: −z is north). */
   world_yaw_deg: number;
   ground_plane: GroundPlane;
+  /** World patches (2–64 in version 1; in version 2, 0–64 with `image_patches` making up the rest). */
   patches: RecordingPatch[];
+  /** Version 2: image patches (camera mode). */
+  image_patches?: RecordingImagePatch[];
   video?: RecordingVideo;
   frames: RecordingFrame[];
 }

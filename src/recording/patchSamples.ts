@@ -8,21 +8,24 @@
  * - Bertolini, T. & Madsen, C. B. (2020). Outdoor Illumination Estimation for Mobile Augmented
  *   Reality. Sec. 3.1 (Eq. 6, 7: V_s = 1 on an open horizontal plane), Sec. 3.2.
  */
-import { dot, type Vec3 } from '../math/vec3.js';
+import { dot, normalize, type Vec3 } from '../math/vec3.js';
 import type { LinearImage } from '../radiometry/linearImage.js';
 import { patchStatistics, type PatchStatistics, type PatchStatisticsOptions } from '../radiometry/patchStatistics.js';
 import type { Rgb } from '../radiometry/rgb.js';
-import type { PatchLabel, RecordingManifest, RecordingPatch } from './manifest.js';
-import { projectPatch, shapeNormalWorld, type ProjectionStatus, type ProjectPatchOptions } from './projection.js';
+import type { PatchLabel, RecordingFrame, RecordingImagePatch, RecordingManifest, RecordingPatch } from './manifest.js';
+import { projectImageOutline, projectPatch, shapeNormalWorld, type PatchProjection, type ProjectionStatus, type ProjectPatchOptions } from './projection.js';
 
 /** V_s when a patch does not say: an open horizontal plane sees the whole sky (paper, Sec. 3.1). */
 export const DEFAULT_SKY_VISIBILITY = 1;
+
+/** A projection's status, or (image patches) `tracking-lost`: the frame says it was not found. */
+export type PatchSampleStatus = ProjectionStatus | 'tracking-lost';
 
 export interface PatchSample {
   id: string;
   label: PatchLabel;
   pair: string;
-  status: ProjectionStatus;
+  status: PatchSampleStatus;
   reason: string;
   /** Statistics of the pixels inside the image; null unless status is visible or partly-outside. */
   statistics: PatchStatistics | null;
@@ -53,9 +56,18 @@ export function patchNormalWorld(patch: RecordingPatch, manifest: Pick<Recording
   return n;
 }
 
+/** Where an image patch is in a frame: its outline moved by the frame's offset, or not found. */
+function imagePatchProjection(patch: RecordingImagePatch, frame: RecordingFrame, options: ProjectPatchOptions = {}): PatchProjection | null {
+  const offsets = frame.patch_offsets_px;
+  const offset = offsets === undefined ? ([0, 0] as const) : offsets[patch.id];
+  if (offset === null || offset === undefined) return null;
+  return projectImageOutline(patch.outline_px, offset, frame.camera.intrinsics, options);
+}
+
 /**
- * Samples every patch of a validated manifest in one decoded frame. The image must have the size
- * of the frame's intrinsics (throws a RangeError otherwise: projecting with the wrong size would
+ * Samples every patch of a validated manifest in one decoded frame: the world patches, then the
+ * image patches (version 2; their normal is the ground plane's). The image must have the size of
+ * the frame's intrinsics (throws a RangeError otherwise: projecting with the wrong size would
  * sample the wrong pixels).
  */
 export function samplePatches(image: LinearImage, manifest: RecordingManifest, frameIndex: number, options: SamplePatchesOptions = {}): PatchSample[] {
@@ -65,20 +77,24 @@ export function samplePatches(image: LinearImage, manifest: RecordingManifest, f
   if (image.width !== width || image.height !== height) {
     throw new RangeError(`frames[${frameIndex}] is ${image.width}×${image.height} pixels, but its intrinsics are for ${width}×${height}`);
   }
-  return manifest.patches.map((patch) => {
-    const projection = projectPatch(patch, frame, options.projection);
-    const usable = projection.status === 'visible' || projection.status === 'partly-outside';
+  const sample = (patch: RecordingPatch | RecordingImagePatch, projection: PatchProjection | null, normalWorld: Vec3): PatchSample => {
+    const usable = projection !== null && (projection.status === 'visible' || projection.status === 'partly-outside');
     return {
       id: patch.id,
       label: patch.label,
       pair: patch.pair,
-      status: projection.status,
-      reason: projection.reason,
+      status: projection?.status ?? 'tracking-lost',
+      reason: projection?.reason ?? 'the recording says the app did not find it in this frame (no offset)',
       statistics: usable ? patchStatistics(image, projection.pixelIndices, options.statistics) : null,
-      normalWorld: patchNormalWorld(patch, manifest),
+      normalWorld,
       skyVisibility: patch.sky_visibility ?? DEFAULT_SKY_VISIBILITY,
     };
-  });
+  };
+  const groundNormal = normalize(manifest.ground_plane.normal) ?? [0, 1, 0];
+  return [
+    ...manifest.patches.map((patch) => sample(patch, projectPatch(patch, frame, options.projection), patchNormalWorld(patch, manifest))),
+    ...(manifest.image_patches ?? []).map((patch) => sample(patch, imagePatchProjection(patch, frame, options.projection), [...groundNormal])),
+  ];
 }
 
 export type PairSampleStatus = 'ok' | 'lit-unavailable' | 'shadow-unavailable' | 'both-unavailable';

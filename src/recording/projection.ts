@@ -287,7 +287,26 @@ export function projectShape(shape: PatchShape, camera: RecordingCamera, options
   if (behind === pointsCamera.length || inFront.length < 3) {
     return { status: 'behind-camera', reason: `the patch is wholly behind the camera (or nearer than ${nearPlaneM} m)`, pixelIndices: new Uint32Array(0), polygonPx: [] };
   }
-  const polygonPx = projectToPixels(inFront, camera.intrinsics);
+  return classifyOutline(projectToPixels(inFront, camera.intrinsics), width, height, minPixelCount, behind > 0);
+}
+
+/**
+ * An image patch's pixels (version 2): its outline moved by `offsetPx`, rasterised like a
+ * projected patch, with the same statuses (never behind-camera). Throws a RangeError for bad options.
+ */
+export function projectImageOutline(
+  outlinePx: readonly (readonly [number, number])[],
+  offsetPx: readonly [number, number],
+  intrinsics: Pick<CameraIntrinsics, 'width' | 'height'>,
+  options: Pick<ProjectPatchOptions, 'minPixelCount'> = {},
+): PatchProjection {
+  const { minPixelCount } = checkOptions(options);
+  const polygonPx: PixelPoint[] = outlinePx.map(([u, v]) => [u + offsetPx[0], v + offsetPx[1]]);
+  return classifyOutline(polygonPx, intrinsics.width, intrinsics.height, minPixelCount, false);
+}
+
+/** Rasterises a pixel outline and says whether it is a measurement, and why. */
+function classifyOutline(polygonPx: PixelPoint[], width: number, height: number, minPixelCount: number, reachesBehind: boolean): PatchProjection {
   const overlap = clipToRect(polygonPx, width, height);
   const pixelIndices = rasterizePolygon(polygonPx, width, height);
   const count = pixelIndices.length;
@@ -298,8 +317,8 @@ export function projectShape(shape: PatchShape, camera: RecordingCamera, options
     return { status: 'too-few-pixels', reason: `only ${count} pixel centres fall inside the patch; at least ${minPixelCount} are needed`, pixelIndices, polygonPx };
   }
   const outsideImage = polygonPx.some(([u, v]) => u < 0 || u > width || v < 0 || v > height);
-  if (behind > 0 || outsideImage) {
-    const where = behind > 0 ? 'reaches behind the camera' : 'extends past the edge of the image';
+  if (reachesBehind || outsideImage) {
+    const where = reachesBehind ? 'reaches behind the camera' : 'extends past the edge of the image';
     return { status: 'partly-outside', reason: `${count} pixels inside the image; the patch ${where}`, pixelIndices, polygonPx };
   }
   return { status: 'visible', reason: `${count} pixels, wholly inside the image`, pixelIndices, polygonPx };

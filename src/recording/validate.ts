@@ -10,7 +10,7 @@
  */
 import { Ajv2020, type ErrorObject, type ValidateFunction } from 'ajv/dist/2020.js';
 import { dot, length, normalize, type Vec3 } from '../math/vec3.js';
-import { parseUtcTimeMs, RECORDING_FORMAT, RECORDING_FORMAT_VERSION, type RecordingManifest } from './manifest.js';
+import { parseUtcTimeMs, RECORDING_FORMAT, RECORDING_FORMAT_VERSION, RECORDING_FORMAT_VERSIONS, type RecordingManifest } from './manifest.js';
 import { newellNormal, rigidTransformProblem } from './projection.js';
 import recordingSchema from './recording.schema.json' with { type: 'json' };
 
@@ -116,6 +116,11 @@ function translate(error: ErrorObject, root: unknown): { path: string; problem: 
   switch (error.keyword) {
     case 'discriminator':
       return null; // the enum on `type` (or `required`) reports the same problem in plainer words
+    case 'if':
+    case 'propertyNames':
+      return null; // the errors of `then` (the version 1 limits) and of the name itself say what is wrong
+    case 'false schema':
+      return { path, problem: 'not allowed in a version 1 manifest (image patches came with version 2: set "version": 2)' };
     case 'required': {
       const field = String(params.missingProperty);
       const properties = (parent.properties ?? {}) as Record<string, unknown>;
@@ -157,10 +162,11 @@ function identityProblem(json: unknown, file: string): RecordingError | null {
   if (format !== undefined && format !== RECORDING_FORMAT) {
     return recordingError(file, 'format', `expected "${RECORDING_FORMAT}", got ${describeValue(format)}: this is not a lumbra recording`);
   }
-  if (version !== undefined && version !== RECORDING_FORMAT_VERSION) {
+  if (version !== undefined && !(RECORDING_FORMAT_VERSIONS as readonly unknown[]).includes(version)) {
     const newer = typeof version === 'number' && Number.isInteger(version) && version > RECORDING_FORMAT_VERSION;
-    const why = newer ? `: a newer lumbra wrote it; this one reads version ${RECORDING_FORMAT_VERSION}` : '';
-    return recordingError(file, 'version', `expected ${RECORDING_FORMAT_VERSION}, got ${describeValue(version)}${why}`);
+    const known = RECORDING_FORMAT_VERSIONS.join(' or ');
+    const why = newer ? `: a newer lumbra wrote it; this one reads versions ${RECORDING_FORMAT_VERSIONS.join(' and ')}` : '';
+    return recordingError(file, 'version', `expected ${known}, got ${describeValue(version)}${why}`);
   }
   return null;
 }
@@ -191,22 +197,11 @@ function semanticProblems(m: RecordingManifest, report: (path: string, problem: 
   if (groundNormal === null) report('ground_plane.normal', 'expected a non-zero direction, got [0, 0, 0]');
   else if (!(groundNormal[1] > 0)) report('ground_plane.normal', `expected a normal pointing up to the sky side (positive y), got [${m.ground_plane.normal.join(', ')}]`);
 
-  const firstWithId = new Map<string, number>();
-  const pairs = new Map<string, { lit: number[]; shadow: number[] }>();
-  m.patches.forEach((patch, i) => {
-    const earlier = firstWithId.get(patch.id);
-    if (earlier !== undefined) report(`patches[${i}].id`, `"${patch.id}" is also the id of patches[${earlier}]; expected unique ids`);
-    else firstWithId.set(patch.id, i);
-    const members = pairs.get(patch.pair) ?? { lit: [], shadow: [] };
-    members[patch.label].push(i);
-    pairs.set(patch.pair, members);
-    shapeProblems(patch.shape, `patches[${i}].shape`, report);
-  });
-  for (const [pair, { lit, shadow }] of pairs) {
-    if (lit.length === 1 && shadow.length === 1) continue;
-    const list = (ix: number[]): string => (ix.length === 0 ? 'none' : ix.map((i) => `patches[${i}]`).join(', '));
-    report(`patches[${(lit[0] ?? shadow[0])!}].pair`, `pair "${pair}" has ${lit.length} lit (${list(lit)}) and ${shadow.length} shadow (${list(shadow)}) patches; expected exactly one of each`);
-  }
+  const imagePatches = m.image_patches ?? [];
+  patchProblems(m, report);
+  imagePatches.forEach((patch, i) => outlineProblems(patch.outline_px, `image_patches[${i}].outline_px`, report));
+  const imageIds = new Set(imagePatches.map((p) => p.id));
+  const firstSize = m.frames[0]!.camera.intrinsics;
 
   if (m.video !== undefined) {
     const problem = relativePathProblem(m.video.file);
@@ -234,12 +229,75 @@ function semanticProblems(m: RecordingManifest, report: (path: string, problem: 
     if (Number.isNaN(timeMs)) report(`${at}.time_utc`, `${describeValue(frame.time_utc)} is not a real calendar date and time; expected e.g. "2024-06-21T14:00:00Z"`);
     else if (timeMs < previousMs) report(`${at}.time_utc`, `${describeValue(frame.time_utc)} is before frames[${i - 1}]'s time; expected non-decreasing times`);
     else previousMs = timeMs;
+    if (imagePatches.length > 0 && (frame.camera.intrinsics.width !== firstSize.width || frame.camera.intrinsics.height !== firstSize.height)) {
+      const { width, height } = frame.camera.intrinsics;
+      report(`${at}.camera.intrinsics`, `are for ${width}×${height} pixels but frames[0]'s for ${firstSize.width}×${firstSize.height}; a recording with image patches keeps one frame size`);
+    }
+    for (const id of Object.keys(frame.patch_offsets_px ?? {})) {
+      if (!imageIds.has(id)) report(`${at}.patch_offsets_px[${JSON.stringify(id)}]`, `"${id}" is not the id of an image patch; expected ids from image_patches`);
+    }
     const rigid = rigidTransformProblem(frame.camera.world_from_camera);
     if (rigid !== null) report(`${at}.camera.world_from_camera`, `expected a rigid camera-to-world transform, but its ${rigid}`);
     if (frame.sun_direction_world !== undefined && !(length(frame.sun_direction_world) > 0)) {
       report(`${at}.sun_direction_world`, 'expected a non-zero direction toward the sun, got [0, 0, 0]');
     }
   });
+}
+
+/** Unique ids across world and image patches; pairs of one lit and one shadow patch of one kind. */
+function patchProblems(m: RecordingManifest, report: (path: string, problem: string) => void): void {
+  const all = [
+    ...m.patches.map((p, i) => ({ id: p.id, label: p.label, pair: p.pair, at: `patches[${i}]` })),
+    ...(m.image_patches ?? []).map((p, i) => ({ id: p.id, label: p.label, pair: p.pair, at: `image_patches[${i}]` })),
+  ];
+  const firstWithId = new Map<string, string>();
+  const pairs = new Map<string, { lit: string[]; shadow: string[] }>();
+  for (const patch of all) {
+    const earlier = firstWithId.get(patch.id);
+    if (earlier !== undefined) report(`${patch.at}.id`, `"${patch.id}" is also the id of ${earlier}; expected unique ids`);
+    else firstWithId.set(patch.id, patch.at);
+    const members = pairs.get(patch.pair) ?? { lit: [], shadow: [] };
+    members[patch.label].push(patch.at);
+    pairs.set(patch.pair, members);
+  }
+  m.patches.forEach((patch, i) => shapeProblems(patch.shape, `patches[${i}].shape`, report));
+  if (all.length > 64) report('image_patches', `${all.length} patches and image patches in all; expected at most 64`);
+  if (pairs.size === 0) report('patches', 'no patches; expected at least one pair of a lit and a shadow patch (in patches or image_patches)');
+  for (const [pair, { lit, shadow }] of pairs) {
+    const first = (lit[0] ?? shadow[0])!;
+    if (lit.length === 1 && shadow.length === 1) {
+      if (lit[0]!.startsWith('image_') !== shadow[0]!.startsWith('image_')) {
+        report(`${first}.pair`, `pair "${pair}" has ${lit[0]} and ${shadow[0]}; expected both world patches or both image patches`);
+      }
+      continue;
+    }
+    const list = (at: string[]): string => (at.length === 0 ? 'none' : at.join(', '));
+    report(`${first}.pair`, `pair "${pair}" has ${lit.length} lit (${list(lit)}) and ${shadow.length} shadow (${list(shadow)}) patches; expected exactly one of each`);
+  }
+}
+
+/** An image patch's outline: an area, and convex (every turn the same way; straight runs allowed). */
+function outlineProblems(outline: readonly (readonly [number, number])[], at: string, report: (path: string, problem: string) => void): void {
+  let twiceArea = 0;
+  let sign = 0;
+  let turningRad = 0;
+  const n = outline.length;
+  for (let i = 0; i < n; i++) {
+    const a = outline[i]!, b = outline[(i + 1) % n]!, c = outline[(i + 2) % n]!;
+    twiceArea += a[0] * b[1] - b[0] * a[1];
+    const e1u = b[0] - a[0], e1v = b[1] - a[1], e2u = c[0] - b[0], e2v = c[1] - b[1];
+    const turn = e1u * e2v - e1v * e2u;
+    turningRad += Math.atan2(turn, e1u * e2u + e1v * e2v);
+    if (turn === 0) continue;
+    if (sign !== 0 && Math.sign(turn) !== sign) sign = 2;
+    else sign = Math.sign(turn);
+  }
+  // Turns all one way and one full turn in all: a star's turns agree too, but add up to 4π.
+  if (sign === 2 || Math.abs(Math.abs(turningRad) - 2 * Math.PI) > 1e-6) {
+    report(at, 'expected the points in order around a convex outline (they cross over, or one is a reflex corner)');
+  } else if (!(Math.abs(twiceArea) > 0)) {
+    report(at, 'the points enclose no area; expected an outline around a region of the image');
+  }
 }
 
 function shapeProblems(shape: RecordingManifest['patches'][number]['shape'], at: string, report: (path: string, problem: string) => void): void {

@@ -79,15 +79,15 @@ describe('validateRecording: schema errors name file, field and expectation', ()
   });
 
   it('says a newer lumbra wrote a file of a later version', () => {
-    const errors = errorsOf((m) => (asAny(m).version = 2));
+    const errors = errorsOf((m) => (asAny(m).version = 3));
     expect(errors).toHaveLength(1);
-    expect(errorAt(errors, 'version').problem).toMatch(/expected 1, got 2: a newer lumbra wrote it/);
+    expect(errorAt(errors, 'version').problem).toMatch(/expected 1 or 2, got 3: a newer lumbra wrote it; this one reads versions 1 and 2/);
   });
 
   it('reports a document that is not an object as a whole', () => {
     const result = validateRecording([1, 2], FILE);
     expect(result.ok).toBe(false);
-    if (!result.ok) expect(result.errors[0]!.message).toBe(`${FILE}: expected an object (lumbra recording manifest, version 1), got an array of 2 items`);
+    if (!result.ok) expect(result.errors[0]!.message).toBe(`${FILE}: expected an object (lumbra recording manifest, version 1 or 2), got an array of 2 items`);
   });
 
   it(`stops after ${MAX_REPORTED_ERRORS} errors and says how many more there were`, () => {

@@ -6,16 +6,26 @@
  *
  * A frame path is resolved inside the recording folder and refused if it escapes it, by its text
  * ('..', absolute, a URL: see relativePathProblem) or through a symbolic link.
+ *
+ * A recording may also be a `.zip` of its folder (what the app saves): read without unpacking, an
+ * entry at a time, with the archive checks of src/recording/zipArchive.ts and the sizes below.
  */
 import { mkdirSync, readFileSync, realpathSync, renameSync, statSync, writeFileSync } from 'node:fs';
 import { basename, dirname, isAbsolute, join, relative, resolve, sep } from 'node:path';
 import type { LinearImage } from '../radiometry/linearImage.js';
 import { RECORDING_MANIFEST_FILE, stringifyRecording, type RecordingManifest } from '../recording/manifest.js';
 import { formatRecordingErrors, parseRecordingJson, recordingError, relativePathProblem, validateRecording, type RecordingError } from '../recording/validate.js';
-import { decodeImageFile, type DecodeImageOptions } from './decodeImage.js';
+import { locateZippedRecording, zippedManifestName, zippedMediaEntries } from '../recording/recordingZip.js';
+import { ZipArchiveError, type ZipEntry } from '../recording/zipArchive.js';
+import { decodeImageBytes, decodeImageFile, type DecodeImageOptions } from './decodeImage.js';
+import { ZipFile } from './zipFile.js';
 
 /** A manifest larger than this is refused unread (100 000 frames take about 60 MB). */
 export const MAX_MANIFEST_BYTES = 256 * 1024 * 1024;
+/** Any entry of a zipped recording: a zipped frame or manifest is inflated whole into memory. */
+export const MAX_ZIP_ENTRY_BYTES = 256 * 1024 * 1024;
+/** A plain ZIP holds at most 65 535 entries (zip64 is refused). */
+export const MAX_ZIP_ENTRIES = 0xffff;
 
 /** A recording that could not be read or written; `errors` holds each problem. */
 export class RecordingFileError extends Error {
@@ -26,17 +36,28 @@ export class RecordingFileError extends Error {
 }
 
 export interface Recording {
-  /** The recording folder, as given. */
+  /** The recording folder (or zip file), as given. */
   dir: string;
   manifest: RecordingManifest;
+  /** A zipped recording: the archive and, per frame (or for the video), its entry. */
+  archive?: { zip: ZipFile; manifestName: string; media: readonly ZipEntry[] };
 }
 
 function fail(file: string, path: string, problem: string, summary: string): never {
   throw new RecordingFileError([recordingError(file, path, problem)], summary);
 }
 
-/** Reads and validates `dir/recording.json`. */
+function isFile(path: string): boolean {
+  try {
+    return statSync(path).isFile();
+  } catch {
+    return false;
+  }
+}
+
+/** Reads and validates `dir/recording.json`, or the recording inside the zip file `dir`. */
 export function readRecording(dir: string): Recording {
+  if (isFile(dir)) return readZippedRecording(dir);
   const file = join(dir, RECORDING_MANIFEST_FILE);
   let text: string;
   try {
@@ -52,6 +73,23 @@ export function readRecording(dir: string): Recording {
   const result = parseRecordingJson(text, file);
   if (!result.ok) throw new RecordingFileError(result.errors, `invalid recording ${file}`);
   return { dir, manifest: result.manifest };
+}
+
+/** A zipped recording folder: the archive checked, the manifest validated, every frame's entry found. */
+function readZippedRecording(path: string): Recording {
+  try {
+    const zip = ZipFile.open(path, { maxEntries: MAX_ZIP_ENTRIES, maxEntryBytes: MAX_ZIP_ENTRY_BYTES });
+    const zipped = locateZippedRecording(zip.entries, path, MAX_MANIFEST_BYTES);
+    const manifestName = zippedManifestName(path, zipped);
+    const text = new TextDecoder('utf-8', { fatal: false }).decode(zip.read(zipped.manifest));
+    const result = parseRecordingJson(text, manifestName);
+    if (!result.ok) throw new RecordingFileError(result.errors, `invalid recording ${manifestName}`);
+    const media = zippedMediaEntries(result.manifest, zipped, path, { maxFrameBytes: MAX_ZIP_ENTRY_BYTES, maxVideoBytes: MAX_ZIP_ENTRY_BYTES });
+    return { dir: path, manifest: result.manifest, archive: { zip, manifestName, media } };
+  } catch (error) {
+    if (error instanceof ZipArchiveError) fail(error.entry === null ? error.archive : `${error.archive}: ${error.entry}`, '', error.problem, 'cannot read zipped recording');
+    throw error;
+  }
 }
 
 /** `dir/relativePath`, refused unless it stays inside `dir` (textually and through links). */
@@ -94,8 +132,8 @@ function existingRealPath(p: string): string {
  * frames only (the browser app decodes video).
  */
 export function readFrameImage(recording: Recording, frameIndex: number, options: DecodeImageOptions = {}): LinearImage {
-  const { dir, manifest } = recording;
-  const manifestFile = join(dir, RECORDING_MANIFEST_FILE);
+  const { dir, manifest, archive } = recording;
+  const manifestFile = archive?.manifestName ?? join(dir, RECORDING_MANIFEST_FILE);
   const frame = manifest.frames[frameIndex];
   if (!Number.isInteger(frameIndex) || frame === undefined) {
     throw new RangeError(`frame ${frameIndex} does not exist: ${manifestFile} has frames 0…${manifest.frames.length - 1}`);
@@ -105,12 +143,24 @@ export function readFrameImage(recording: Recording, frameIndex: number, options
     const video = manifest.video?.file ?? 'a video';
     fail(manifestFile, field, `the frames are in ${JSON.stringify(video)}; the command line reads frames only from image files (PNG or JPEG): export the video's frames as images and list them in frames[].image`, 'video frames cannot be read here');
   }
-  const image = decodeImageFile(resolveInside(dir, frame.image, manifestFile, field), options);
+  const image = archive ? zippedFrameImage(archive, frameIndex, options) : decodeImageFile(resolveInside(dir, frame.image, manifestFile, field), options);
   const { width, height } = frame.camera.intrinsics;
   if (image.width !== width || image.height !== height) {
     fail(manifestFile, `frames[${frameIndex}].camera.intrinsics`, `are for ${width}×${height} pixels, but ${frame.image} is ${image.width}×${image.height}`, 'frame size mismatch');
   }
   return image;
+}
+
+function zippedFrameImage(archive: NonNullable<Recording['archive']>, frameIndex: number, options: DecodeImageOptions): LinearImage {
+  const entry = archive.media[frameIndex]!;
+  let bytes: Uint8Array;
+  try {
+    bytes = archive.zip.read(entry);
+  } catch (error) {
+    if (!(error instanceof ZipArchiveError)) throw error;
+    fail(`${error.archive}: ${error.entry ?? ''}`, '', error.problem, 'cannot read zipped frame');
+  }
+  return decodeImageBytes(bytes, `${archive.zip.path}/${entry.name}`, options);
 }
 
 /** A frame file to write beside the manifest. */

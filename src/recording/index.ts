@@ -4,3 +4,5 @@ export * from './manifest.js';
 export * from './validate.js';
 export * from './projection.js';
 export * from './patchSamples.js';
+export * from './zipArchive.js';
+export * from './recordingZip.js';

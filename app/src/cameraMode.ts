@@ -11,6 +11,11 @@
  *
  * Taps: the first two are a sunlit and a shadowed patch of the same material; the third places
  * the object; the next two add a pair; later ones move the object.
+ *
+ * Recording (sessionRecorder.ts): each new camera frame with the pose assumed here (turned by the
+ * compass since the start: assumedCameraPose.ts), the assumed intrinsics, the time, the compass
+ * reading and GPS fixes (when the person allowed location), the tapped patches as image patches
+ * and, per frame, where the tracker found them.
  */
 import {
   magneticDeclination,
@@ -20,12 +25,16 @@ import {
   watchHeading,
   worldYawDegFromForwardAzimuth,
   type CameraIntrinsics,
+  type RecordingCompass,
   type RecordingFrame,
+  type RecordingGps,
   type SolarPosition,
   type Vec3,
 } from '../../src/index.js';
 import type { ImageSamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
+import { assumedWorldFromCamera } from './assumedCameraPose.js';
+import type { RecordableMode, RecorderPatch, RecordingMetadata, SessionRecorder } from './sessionRecorder.js';
 
 export const CAMERA_HEIGHT_M = 1.4;
 export const NOMINAL_HORIZONTAL_FOV_DEG = 65;
@@ -37,14 +46,31 @@ export const TAP_RADIUS_SHARE = 0.035;
 const SUN_REFRESH_MS = 1000;
 const DEG = Math.PI / 180;
 
-function geolocate(timeoutMs: number): Promise<{ latitudeDeg: number; longitudeDeg: number } | null> {
+/** Where the place came from: the URL's lat/lon, the Geolocation API, or the fallback. */
+export type LocationSource = 'url' | 'geolocation' | 'fallback';
+
+interface CameraPlace {
+  latitudeDeg: number;
+  longitudeDeg: number;
+  source: LocationSource;
+  /** The fix, when the person allowed location. */
+  gps: RecordingGps | null;
+}
+
+function gpsOf(p: GeolocationPosition): RecordingGps {
+  const { latitude, longitude, altitude, accuracy } = p.coords;
+  return {
+    latitude_deg: latitude,
+    longitude_deg: longitude,
+    ...(altitude !== null && Number.isFinite(altitude) && { altitude_m: altitude }),
+    ...(Number.isFinite(accuracy) && accuracy >= 0 && { accuracy_m: accuracy }),
+  };
+}
+
+function geolocate(timeoutMs: number): Promise<RecordingGps | null> {
   if (!('geolocation' in navigator)) return Promise.resolve(null);
   return new Promise((resolve) => {
-    navigator.geolocation.getCurrentPosition(
-      (p) => resolve({ latitudeDeg: p.coords.latitude, longitudeDeg: p.coords.longitude }),
-      () => resolve(null),
-      { timeout: timeoutMs, maximumAge: 600_000 },
-    );
+    navigator.geolocation.getCurrentPosition((p) => resolve(gpsOf(p)), () => resolve(null), { timeout: timeoutMs, maximumAge: 600_000 });
   });
 }
 
@@ -54,7 +80,7 @@ function discRegion(cx: number, cy: number, r: number, n = 16): number[] {
   return out;
 }
 
-export class CameraMode implements AppMode {
+export class CameraMode implements AppMode, RecordableMode {
   readonly kind = 'camera' as const;
   private readonly intrinsics: CameraIntrinsics;
   private readonly worldFromCamera = new Array<number>(16).fill(0);
@@ -68,6 +94,17 @@ export class CameraMode implements AppMode {
   private worldYawDeg = 0;
   private pitchDownDeg = DEFAULT_PITCH_DOWN_DEG;
   private readonly taps: { u: number; v: number }[] = [];
+  private patches: ImageSamplerPatch[] = [];
+  private readonly declinationDeg: number;
+  /** The compass now: true heading, and the reading as the format keeps it; null without one. */
+  private trueHeading: number | null = null;
+  private compass: RecordingCompass | undefined;
+  private gps: RecordingGps | undefined;
+  private recorder: SessionRecorder | null = null;
+  private recordStartMs = 0;
+  private recordHeadingDeg: number | null = null;
+  private watchId: number | null = null;
+  private readonly recordPose: number[] = new Array<number>(16).fill(0);
   private readonly stopHeading: () => void;
   private readonly onOrientation = (event: DeviceOrientationEvent): void => {
     // beta 90°: the phone upright, the camera level; beta 45°: looking 45° down.
@@ -78,9 +115,10 @@ export class CameraMode implements AppMode {
     private readonly app: AppContext,
     private readonly video: HTMLVideoElement,
     private readonly stream: MediaStream,
-    private readonly location: { latitudeDeg: number; longitudeDeg: number },
+    private readonly location: CameraPlace,
     private readonly fixedTimeMs: number | null,
   ) {
+    this.gps = location.gps ?? undefined;
     const width = video.videoWidth;
     const height = video.videoHeight;
     const fx = width / 2 / Math.tan((NOMINAL_HORIZONTAL_FOV_DEG / 2) * DEG);
@@ -93,10 +131,12 @@ export class CameraMode implements AppMode {
     app.fitCanvas(width, height);
     app.view.placeObject([0, 0, -CAMERA_HEIGHT_M]);
     app.hud.setHint('Tap a sunlit patch of ground, then a shadowed patch of the same ground.');
-    const declination = magneticDeclination({ ...location, timeMs: this.nowMs() }).declinationDeg;
+    const declination = (this.declinationDeg = magneticDeclination({ ...location, timeMs: this.nowMs() }).declinationDeg);
     this.stopHeading = watchHeading(window, (reading) => {
       if (reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
-      this.worldYawDeg = worldYawDegFromForwardAzimuth(trueHeadingDeg(reading.magneticHeadingDeg, declination));
+      this.trueHeading = trueHeadingDeg(reading.magneticHeadingDeg, declination);
+      this.compass = { magnetic_heading_deg: reading.magneticHeadingDeg, ...(reading.accuracyDeg !== undefined && { accuracy_deg: reading.accuracyDeg }) };
+      this.worldYawDeg = worldYawDegFromForwardAzimuth(this.trueHeading);
       this.lastSunMs = -Infinity;
     });
     window.addEventListener('deviceorientation', this.onOrientation);
@@ -116,8 +156,13 @@ export class CameraMode implements AppMode {
     while (video.videoWidth === 0) await new Promise((r) => setTimeout(r, 20));
     const lat = Number(params.get('lat'));
     const lon = Number(params.get('lon'));
-    const given = params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180 ? { latitudeDeg: lat, longitudeDeg: lon } : null;
-    const location = given ?? (await geolocate(3000)) ?? FALLBACK_LOCATION;
+    const given = params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180;
+    const fix = given ? null : await geolocate(3000);
+    const location: CameraPlace = given
+      ? { latitudeDeg: lat, longitudeDeg: lon, source: 'url', gps: null }
+      : fix
+        ? { latitudeDeg: fix.latitude_deg, longitudeDeg: fix.longitude_deg, source: 'geolocation', gps: fix }
+        : { ...FALLBACK_LOCATION, source: 'fallback', gps: null };
     const time = params.has('time') ? Date.parse(params.get('time')!) : Number.NaN;
     return new CameraMode(app, video, stream, location, Number.isFinite(time) ? time : null);
   }
@@ -127,18 +172,8 @@ export class CameraMode implements AppMode {
   }
 
   private updatePose(): void {
-    // Camera at (0, h, 0), yaw 0 (looking along −z), pitched down: R_x(−θ), column-major.
-    const t = -this.pitchDownDeg * DEG;
-    const m = this.worldFromCamera;
-    m.fill(0);
-    m[0] = 1;
-    m[5] = Math.cos(t);
-    m[6] = Math.sin(t);
-    m[9] = -Math.sin(t);
-    m[10] = Math.cos(t);
-    m[13] = CAMERA_HEIGHT_M;
-    m[15] = 1;
-    this.app.view.camera.setWorldFromCamera(m);
+    // Camera at (0, h, 0), yaw 0 (looking along −z; the world turns with the compass), pitched down.
+    this.app.view.camera.setWorldFromCamera(assumedWorldFromCamera(this.pitchDownDeg, 0, CAMERA_HEIGHT_M, this.worldFromCamera));
   }
 
   private updateSun(wallMs: number): void {
@@ -160,7 +195,73 @@ export class CameraMode implements AppMode {
     this.app.view.setFrameImage(video);
     this.app.estimator.submit(video, width, height, null, this.sun, this.frameNumber, nowMs);
     this.app.renderer.resetState();
+    if (this.recorder) this.recordFrame(nowMs);
     this.app.api.frame = this.frameNumber++;
+  }
+
+  private recordFrame(nowMs: number): void {
+    // One world yaw for the whole recording: a heading that moved by Δ since the start turns the camera by −Δ.
+    const turnDeg = this.trueHeading === null || this.recordHeadingDeg === null ? 0 : this.recordHeadingDeg - this.trueHeading;
+    assumedWorldFromCamera(this.pitchDownDeg, turnDeg, CAMERA_HEIGHT_M, this.recordPose);
+    const info = { tag: this.frameNumber, ...(this.gps && { gps: this.gps }), ...(this.compass && { compass: this.compass }) };
+    this.recorder!.addFrame(this.video, (nowMs - this.recordStartMs) / 1000, this.recordPose, this.intrinsics, info);
+  }
+
+  recordingBlocker(): string {
+    return this.patches.length >= 2 ? '' : 'Tap a sunlit and a shadowed patch first: a recording needs at least one pair.';
+  }
+
+  recordingMetadata(): RecordingMetadata {
+    this.recordStartMs = performance.now(); // frame times count from here; startUtcMs is the same instant
+    this.recordHeadingDeg = this.trueHeading;
+    const fixed = this.fixedTimeMs !== null;
+    const fixAltitude = this.location.gps?.altitude_m;
+    return {
+      startUtcMs: this.nowMs(),
+      location: { latitude_deg: this.location.latitudeDeg, longitude_deg: this.location.longitudeDeg, elevation_m: fixAltitude !== undefined ? Math.min(20000, Math.max(-1000, fixAltitude)) : 0 },
+      worldYawDeg: this.worldYawDeg,
+      description: 'lumbra app, camera mode: image patches tapped on the camera picture, pose and intrinsics assumed (no tracking).',
+      app: {
+        version: this.app.api.version,
+        mode: 'camera',
+        location_source: this.location.source,
+        elevation_source: fixAltitude !== undefined ? 'geolocation altitude' : 'none (0 m assumed)',
+        time_source: fixed ? "the page URL's time= (frames count on from it)" : 'the device clock',
+        heading_source: this.trueHeading === null ? 'none: the camera is assumed to face true north' : 'compass plus the WMM declination',
+        magnetic_declination_deg: Number(this.declinationDeg.toFixed(3)),
+        pose: `assumed, not tracked: ${CAMERA_HEIGHT_M} m above level ground, pitched down by the device tilt (${DEFAULT_PITCH_DOWN_DEG}° without one), turned by the compass since the start`,
+        intrinsics: `assumed pinhole, centred, ${NOMINAL_HORIZONTAL_FOV_DEG}° horizontal field of view`,
+      },
+    };
+  }
+
+  attachRecorder(recorder: SessionRecorder | null): void {
+    const events = this.app.api.events;
+    events.removeEventListener('estimate', this.onEstimate);
+    if (this.watchId !== null) navigator.geolocation.clearWatch(this.watchId);
+    this.watchId = null;
+    this.recorder = recorder;
+    if (!recorder) return;
+    recorder.setPatches(this.recorderPatches());
+    events.addEventListener('estimate', this.onEstimate);
+    if (this.location.source === 'geolocation') this.watchId = navigator.geolocation.watchPosition((p) => (this.gps = gpsOf(p)), () => undefined, { maximumAge: 5000 });
+  }
+
+  /** After each estimate while recording: where the tracker found each patch in the frame measured. */
+  private readonly onEstimate = (): void => {
+    const result = this.app.estimator.lastResult;
+    if (!this.recorder || !result) return;
+    const tag = this.app.estimator.measuredTag;
+    for (const patch of result.patches) this.recorder.setPatchOffset(tag, patch.id, patch.visibility === 'tracking-lost' ? null : patch.trackedOffsetPx);
+  };
+
+  private recorderPatches(): RecorderPatch[] {
+    return this.patches.map((p) => ({
+      id: p.id,
+      label: p.label,
+      pair: p.pair,
+      outlinePx: Array.from({ length: p.regionPx.length / 2 }, (_, k) => [p.regionPx[2 * k]!, p.regionPx[2 * k + 1]!] as const),
+    }));
   }
 
   frameTimeS(): number {
@@ -202,6 +303,8 @@ export class CameraMode implements AppMode {
       imageHeight: height,
     }));
     this.app.estimator.setPatches(patches);
+    this.patches = patches;
+    this.recorder?.setPatches(this.recorderPatches());
     this.app.hud.setHint(this.taps.length === 2 ? 'Tap the ground to place the object.' : 'Tap to move the object.');
   }
 
@@ -216,6 +319,7 @@ export class CameraMode implements AppMode {
   seek(): void {}
 
   dispose(): void {
+    this.attachRecorder(null);
     this.stopHeading();
     window.removeEventListener('deviceorientation', this.onOrientation);
     for (const track of this.stream.getTracks()) track.stop();

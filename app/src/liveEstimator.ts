@@ -44,6 +44,11 @@ export class LiveEstimator {
   measuredTag = -1;
   /** Why pairs were left out of the last estimate ('' when none was). */
   unavailableReason = '';
+  /**
+   * The sampler's result behind the last estimate (tracked positions included), valid during the
+   * `onEstimate` callback only: the sampler reuses it a few frames later.
+   */
+  lastResult: SampleResult | null = null;
   private readonly uploader: FrameUploader;
   private readonly frame = createSamplerFrame();
   private readonly sunRing = new Float64Array(3 * RING);
@@ -74,6 +79,7 @@ export class LiveEstimator {
     this.pairs = [...byPair.values()].filter((p) => p.lit >= 0 && p.shadow >= 0);
     this.filter.reset();
     this.measuredTag = -1;
+    this.lastResult = null;
   }
 
   /** Pair count with both patches given. */
@@ -116,6 +122,7 @@ export class LiveEstimator {
     this.sun[1] = this.sunRing[3 * slot + 1]!;
     this.sun[2] = this.sunRing[3 * slot + 2]!;
     this.measuredTag = this.tagRing[slot]!;
+    this.lastResult = result;
     const usable = this.usable;
     usable.length = 0;
     this.unavailableReason = '';

@@ -10,11 +10,13 @@
  *   object=KIND       apple | sphere | box | torus (default apple)
  *   scale=S           the object's size factor (default 2 in playback: the sample's frames are small)
  *   lat=, lon=, time= camera mode: place and UTC time (default: geolocation and now)
+ *   record=png        recordings keep lossless PNG frames (default JPEG, quality 0.92)
  */
 import { CameraMode } from './cameraMode.js';
 import { LumbraApp } from './lumbraApp.js';
 import { hideMessage, showMessage } from './messageBox.js';
 import { PlaybackMode } from './playbackMode.js';
+import { RecordControl } from './recordControl.js';
 import type { PlaybackPace } from './playbackClock.js';
 import { droppedFiles, pickedFilesOf, recordingFromFiles, recordingFromUrl, RecordingLoadError, type RecordingSource } from './recordingSource.js';
 import { OBJECT_KINDS, loadGltf, type ObjectKind } from './sceneObject.js';
@@ -78,10 +80,11 @@ function wireControls(app: LumbraApp): void {
     else app.api.play();
     playPause.textContent = playing ? 'Play' : 'Pause';
   });
-  const picker = byId<HTMLInputElement>('open-recording');
-  picker.addEventListener('change', () => {
-    if (picker.files && picker.files.length > 0) void playRecording(app, () => recordingFromFiles(pickedFilesOf(picker.files!)));
-  });
+  for (const picker of [byId<HTMLInputElement>('open-recording'), byId<HTMLInputElement>('open-recording-zip')]) {
+    picker.addEventListener('change', () => {
+      if (picker.files && picker.files.length > 0) void playRecording(app, () => recordingFromFiles(pickedFilesOf(picker.files!)));
+    });
+  }
   document.addEventListener('dragover', (event) => {
     event.preventDefault();
     document.body.classList.add('dragging');
@@ -119,6 +122,7 @@ function wireControls(app: LumbraApp): void {
   });
   xr.addEventListener('click', () => void startXrIfAvailable(app).catch((error: unknown) => showMessage(`AR could not start: ${describe(error)}`)));
   window.addEventListener('resize', () => app.refit());
+  new RecordControl(() => app.currentMode, byId<HTMLButtonElement>('record'), {}, { type: params.get('record') === 'png' ? 'image/png' : 'image/jpeg' });
 }
 
 async function main(): Promise<void> {

@@ -4,9 +4,13 @@
  * own sun direction. The object is placed where the recording's `app.virtual_object_world` says
  * (the bundled sample names a free sunlit spot), else where the first frame's centre meets the
  * ground; a tap moves it.
+ *
+ * Image patches (format version 2, camera mode's recordings) are tracked by the sampler as they
+ * were live, from their outlines on the first frame; whenever playback jumps back (the loop, a
+ * seek) their templates are taken again.
  */
 import type { RecordingFrame, RecordingManifest, Vec3 } from '../../src/index.js';
-import type { SamplerCamera, WorldSamplerPatch } from '../../src/gpu/index.js';
+import type { SamplerCamera, SamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
 import { FramePrefetcher } from './framePrefetcher.js';
 import { frameSunDirectionWorld } from './frameSun.js';
@@ -31,6 +35,8 @@ export class PlaybackMode implements AppMode {
   private readonly sun: Vec3 = [0, 1, 0];
   private readonly point: Vec3 = [0, 0, 0];
   private reportedError = -1;
+  private readonly samplerPatches: SamplerPatch[];
+  private readonly hasImagePatches: boolean;
 
   constructor(private readonly app: AppContext, readonly source: RecordingSource, pace: PlaybackPace) {
     const manifest = (this.manifest = source.manifest);
@@ -38,8 +44,14 @@ export class PlaybackMode implements AppMode {
     this.prefetcher = new FramePrefetcher(source);
     const first = manifest.frames[0]!;
     this.camera = { worldFromCamera: first.camera.world_from_camera, intrinsics: first.camera.intrinsics };
-    const patches: WorldSamplerPatch[] = manifest.patches.map((p) => ({ id: p.id, label: p.label, pair: p.pair, shape: p.shape, ...(p.sky_visibility !== undefined && { skyVisibility: p.sky_visibility }) }));
-    app.estimator.setPatches(patches);
+    const { width: frameWidth, height: frameHeight } = first.camera.intrinsics;
+    const sky = (v: number | undefined): { skyVisibility?: number } => (v === undefined ? {} : { skyVisibility: v });
+    this.samplerPatches = [
+      ...manifest.patches.map((p) => ({ id: p.id, label: p.label, pair: p.pair, shape: p.shape, ...sky(p.sky_visibility) })),
+      ...(manifest.image_patches ?? []).map((p) => ({ id: p.id, label: p.label, pair: p.pair, regionPx: p.outline_px.flat(), imageWidth: frameWidth, imageHeight: frameHeight, ...sky(p.sky_visibility) })),
+    ];
+    this.hasImagePatches = (manifest.image_patches?.length ?? 0) > 0;
+    app.estimator.setPatches(this.samplerPatches);
     const { view } = app;
     view.setGroundPlane(manifest.ground_plane);
     view.setPatchOutlines(manifest.patches);
@@ -73,6 +85,8 @@ export class PlaybackMode implements AppMode {
     this.camera.intrinsics = intrinsics;
     frameSunDirectionWorld(this.manifest, frame, this.sun);
     view.rig.setSunDirectionWorld(this.sun[0], this.sun[1], this.sun[2]);
+    // A jump back: tracked image patches start again from their outlines (setPatches retakes them).
+    if (this.hasImagePatches && wanted < this.clock.shownFrame) estimator.setPatches(this.samplerPatches);
     estimator.submit(state.bitmap, intrinsics.width, intrinsics.height, this.camera, this.sun, wanted, nowMs);
     this.app.renderer.resetState(); // the sampler leaves its own GL bindings behind
     this.clock.markShown(wanted);

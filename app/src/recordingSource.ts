@@ -1,6 +1,6 @@
 /**
  * Where a recording's manifest and frames come from: a URL folder (the bundled sample) or files a
- * person picked or dropped. Either way the manifest is validated by the core
+ * person picked or dropped (a folder, or a `.zip` of one: zipRecordingSource.ts). Either way the manifest is validated by the core
  * (`parseRecordingJson`: every problem names the file and the field) before anything uses it, and
  * every size is bounded before it is read, so a hostile file costs at most the bounds below.
  */
@@ -26,7 +26,8 @@ export interface RecordingSource {
   frameBlob(index: number): Promise<Blob>;
 }
 
-function validated(text: string, fileName: string): RecordingManifest {
+/** The manifest in `text`, validated by the core; a RecordingLoadError naming `fileName` and the fields otherwise. */
+export function validated(text: string, fileName: string): RecordingManifest {
   const result = parseRecordingJson(text, fileName);
   if (!result.ok) throw new RecordingLoadError(formatRecordingErrors(result.errors));
   if (result.manifest.video) {
@@ -80,6 +81,8 @@ export interface PickedFile {
  * paths relative to it.
  */
 export async function recordingFromFiles(files: readonly PickedFile[]): Promise<RecordingSource> {
+  // Loaded when needed (it brings the zip reader), and so no import cycle with the module that needs this one.
+  if (files.length === 1 && /\.zip$/i.test(files[0]!.path)) return (await import('./zipRecordingSource.js')).recordingFromZip(files[0]!.file);
   if (files.length > MAX_PICKED_FILES) throw new RecordingLoadError(`${files.length} files picked: at most ${MAX_PICKED_FILES} (a manifest and its frames)`);
   let manifestFile: PickedFile | null = null;
   for (const f of files) {
@@ -87,7 +90,7 @@ export async function recordingFromFiles(files: readonly PickedFile[]): Promise<
     if (isManifest && (manifestFile === null || f.path.length < manifestFile.path.length)) manifestFile = f;
   }
   if (manifestFile === null) {
-    throw new RecordingLoadError(`no ${RECORDING_MANIFEST_FILE} among the ${files.length} file(s) picked: pick or drop the recording's folder, or its ${RECORDING_MANIFEST_FILE} with its frames`);
+    throw new RecordingLoadError(`no ${RECORDING_MANIFEST_FILE} among the ${files.length} file(s) picked: pick or drop the recording's folder, its .zip, or its ${RECORDING_MANIFEST_FILE} with its frames`);
   }
   if (manifestFile.file.size > MAX_MANIFEST_BYTES) {
     throw new RecordingLoadError(`${manifestFile.path}: ${manifestFile.file.size} bytes is more than the ${MAX_MANIFEST_BYTES} allowed`);

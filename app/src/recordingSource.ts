@@ -129,8 +129,14 @@ export async function droppedFiles(items: DataTransferItemList): Promise<PickedF
   const out: PickedFile[] = [];
   const entries: FileSystemEntry[] = [];
   for (let i = 0; i < items.length; i++) {
-    const entry = items[i]!.webkitGetAsEntry();
+    const item = items[i]!;
+    const entry = item.webkitGetAsEntry();
     if (entry) entries.push(entry);
+    else if (item.kind === 'file') {
+      // No file-system entry (a drop made by a script, or a browser without entries): the file itself.
+      const file = item.getAsFile();
+      if (file) out.push({ path: file.name, file });
+    }
   }
   const walk = async (entry: FileSystemEntry, depth: number): Promise<void> => {
     if (out.length > MAX_PICKED_FILES || depth > 8) return;

@@ -252,6 +252,7 @@ export class SessionRecorder {
     this.state = 'stopping';
     try {
       await Promise.all(this.encodes);
+      if (this.patches.size === 0) throw new RecorderError('no patches were given: a recording needs at least one pair of a lit and a shadow patch');
       const kept = this.frames.filter((f) => f.blob !== null);
       if (kept.length === 0) throw new RecorderError(`no frame was recorded${this.failure ? ` (the encoder said: ${this.failure})` : ''}`);
       const metadata = this.metadata!;

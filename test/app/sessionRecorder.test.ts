@@ -167,10 +167,13 @@ describe('the session recorder in the browser', () => {
     const lm = saved(long).manifest;
     expect(lm.frames).toHaveLength(5); // 0, 0.25, …, 1 s
     expect(lm.app!['stopped_by_limit']).toBe('duration');
-    const big = await run(page, { ...BASE, frames: 6, waitMs: 150, limits: { maxBytes: 1 } });
+    // One byte: the first encoded frame reaches it; frames offered while it was encoding are kept,
+    // none after (the worker's start makes the first encode take a variable time).
+    const big = await run(page, { ...BASE, frames: 6, waitMs: 400, limits: { maxBytes: 1 } });
     expect(big.limits).toEqual(['bytes']);
     const bm = saved(big).manifest;
-    expect(bm.frames).toHaveLength(1);
+    expect(big.taken).toBeLessThan(6);
+    expect(bm.frames).toHaveLength(big.taken);
     expect(bm.app!['stopped_by_limit']).toBe('bytes');
   });
 

@@ -38,6 +38,8 @@ export class FrameEncoder {
   private nextId = 0;
   private pendingCount = 0;
   private disposed = false;
+  /** Why the worker failed ('' while it works): later frames fail at once instead of waiting on it. */
+  private broken = '';
 
   constructor(options: Partial<FrameEncoderOptions> = {}) {
     this.options = { ...DEFAULT_FRAME_ENCODER_OPTIONS, ...options };
@@ -45,7 +47,8 @@ export class FrameEncoder {
     this.worker.onmessage = (event: MessageEvent<Reply>) => this.settle(event.data.id, 'blob' in event.data ? { ok: true, blob: event.data.blob } : { ok: false, error: event.data.error });
     this.worker.onerror = (event) => {
       event.preventDefault();
-      for (const id of [...this.waiting.keys()]) this.settle(id, { ok: false, error: `the encoder worker failed (${event.message || 'no message'})` });
+      this.broken = `the encoder worker failed (${event.message || 'no message'})`;
+      for (const id of [...this.waiting.keys()]) this.settle(id, { ok: false, error: this.broken });
     };
   }
 
@@ -60,6 +63,7 @@ export class FrameEncoder {
    */
   encode(source: ImageBitmapSource): Promise<EncodedFrame> | null {
     if (this.disposed || this.pendingCount >= this.options.maxPending) return null;
+    if (this.broken !== '') return Promise.resolve({ ok: false, error: this.broken });
     this.pendingCount++;
     const id = this.nextId++;
     const done = new Promise<EncodedFrame>((resolve) => this.waiting.set(id, resolve));

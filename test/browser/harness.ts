@@ -63,7 +63,7 @@ export async function startBrowserHarness(options: BrowserHarnessOptions = {}): 
     clearScreen: false,
     // One cache for all browser tests; outside the default so the app's own Vite cache is untouched.
     cacheDir: 'node_modules/.vite-browser-tests',
-    optimizeDeps: { include: ['three'] },
+    optimizeDeps: { include: ['three', 'fflate'] },
     server: { host: '127.0.0.1', port: 0, strictPort: false, hmr: false, watch: null },
   });
   let browser: Browser | null = null;

@@ -4,9 +4,11 @@
  * 1920 × 1080 RGBA bitmap is 8 MB, so the whole recording is never held).
  *
  * Bitmaps are decoded without colour-space conversion or premultiplication: the pixels reach the
- * sampler and the renderer as the file's own sRGB codes.
+ * sampler and the renderer as the file's own sRGB codes. A video-file recording's frames come
+ * from one `<video>` seeked frame by frame (videoFrames.ts), made when the first frame is asked for.
  */
 import type { RecordingSource } from './recordingSource.js';
+import { VideoFrames } from './videoFrames.js';
 
 interface Entry {
   index: number;
@@ -23,6 +25,8 @@ const PENDING: FrameState = Object.freeze({ ready: false, error: null });
 export class FramePrefetcher {
   private readonly entries = new Map<number, Entry>();
   private readonly readyState: { ready: true; bitmap: ImageBitmap } = { ready: true, bitmap: null as unknown as ImageBitmap };
+  private video: Promise<VideoFrames> | null = null;
+  private disposed = false;
 
   constructor(
     private readonly source: RecordingSource,
@@ -52,18 +56,32 @@ export class FramePrefetcher {
     return entry.error === null ? PENDING : { ready: false, error: entry.error };
   }
 
-  /** Frees every decoded frame. */
+  /** Frees every decoded frame (and the video). */
   dispose(): void {
+    this.disposed = true;
     for (const [key, entry] of this.entries) this.evict(key, entry);
+    void this.video?.then((v) => v.dispose(), () => undefined);
+  }
+
+  private decode(index: number, entry: Entry): Promise<ImageBitmap> {
+    const { manifest } = this.source;
+    const timeS = manifest.frames[index]!.video_time_s;
+    if (manifest.video === undefined || timeS === undefined) {
+      return this.source.frameBlob(index).then((blob) => createImageBitmap(blob, { colorSpaceConversion: 'none', premultiplyAlpha: 'none' }));
+    }
+    this.video ??= this.source.videoBlob().then((blob) => {
+      const frames = new VideoFrames(blob, `${this.source.name}: video.file ${manifest.video!.file}`);
+      if (this.disposed) frames.dispose();
+      return frames;
+    });
+    return this.video.then((v) => v.frameAt(timeS, () => !entry.dropped));
   }
 
   private start(index: number): void {
     const entry: Entry = { index, bitmap: null, error: null, dropped: false };
     this.entries.set(index, entry);
     const { width, height } = this.source.manifest.frames[index]!.camera.intrinsics;
-    this.source
-      .frameBlob(index)
-      .then((blob) => createImageBitmap(blob, { colorSpaceConversion: 'none', premultiplyAlpha: 'none' }))
+    this.decode(index, entry)
       .then((bitmap) => {
         if (entry.dropped) return bitmap.close();
         if (bitmap.width !== width || bitmap.height !== height) {

@@ -10,6 +10,8 @@ import { formatRecordingErrors, parseRecordingJson, RECORDING_MANIFEST_FILE, typ
 export const MAX_MANIFEST_BYTES = 64 * 1024 * 1024;
 /** One frame image: far above any phone frame (a 16 384² JPEG is ~40 MB at high quality). */
 export const MAX_FRAME_BYTES = 48 * 1024 * 1024;
+/** A video-file recording's video (format `video`). */
+export const MAX_VIDEO_BYTES = 1024 * 1024 * 1024;
 /** Files taken from one pick or drop: the format's 100 000 frames plus the manifest. */
 export const MAX_PICKED_FILES = 100_001;
 
@@ -22,17 +24,16 @@ export interface RecordingSource {
   /** For messages: the folder's URL or the picked folder's name. */
   readonly name: string;
   readonly manifest: RecordingManifest;
-  /** The frame's image file. Rejects with a RecordingLoadError. */
+  /** The frame's image file (image recordings). Rejects with a RecordingLoadError. */
   frameBlob(index: number): Promise<Blob>;
+  /** The video file (video recordings: manifest `video`). Rejects with a RecordingLoadError. */
+  videoBlob(): Promise<Blob>;
 }
 
 /** The manifest in `text`, validated by the core; a RecordingLoadError naming `fileName` and the fields otherwise. */
 export function validated(text: string, fileName: string): RecordingManifest {
   const result = parseRecordingJson(text, fileName);
   if (!result.ok) throw new RecordingLoadError(formatRecordingErrors(result.errors));
-  if (result.manifest.video) {
-    throw new RecordingLoadError(`${fileName}: video: the app plays recordings of image frames only (this one has the video file "${result.manifest.video.file}")`);
-  }
   return result.manifest;
 }
 
@@ -66,6 +67,10 @@ export async function recordingFromUrl(folderUrl: string): Promise<RecordingSour
       // The validator has already refused absolute paths, `..` and URL schemes.
       const url = new URL(frame.image, base);
       return boundedResponseBlob(await fetch(url), `frames[${index}].image ${frame.image}`, MAX_FRAME_BYTES);
+    },
+    async videoBlob() {
+      if (!manifest.video) throw new RecordingLoadError(`${base.pathname}: no video`);
+      return boundedResponseBlob(await fetch(new URL(manifest.video.file, base)), `video.file ${manifest.video.file}`, MAX_VIDEO_BYTES);
     },
   };
 }
@@ -109,6 +114,14 @@ export async function recordingFromFiles(files: readonly PickedFile[]): Promise<
       const file = byPath.get(image) ?? (prefix === '' ? byPath.get(image.slice(image.lastIndexOf('/') + 1)) : undefined);
       if (!file) throw new RecordingLoadError(`frames[${index}].image: ${image} was not among the picked files`);
       if (file.size > MAX_FRAME_BYTES) throw new RecordingLoadError(`frames[${index}].image ${image}: ${file.size} bytes is more than the ${MAX_FRAME_BYTES} allowed`);
+      return file;
+    },
+    async videoBlob() {
+      const path = manifest.video?.file;
+      if (!path) throw new RecordingLoadError(`${manifestFile!.path}: no video`);
+      const file = byPath.get(path) ?? (prefix === '' ? byPath.get(path.slice(path.lastIndexOf('/') + 1)) : undefined);
+      if (!file) throw new RecordingLoadError(`video.file: ${path} was not among the picked files`);
+      if (file.size > MAX_VIDEO_BYTES) throw new RecordingLoadError(`video.file ${path}: ${file.size} bytes is more than the ${MAX_VIDEO_BYTES} allowed`);
       return file;
     },
   };

@@ -17,14 +17,12 @@ import {
   zippedMediaEntries,
   type ZipEntry,
 } from '../../src/index.js';
-import { MAX_FRAME_BYTES, MAX_MANIFEST_BYTES, RecordingLoadError, validated, type RecordingSource } from './recordingSource.js';
+import { MAX_FRAME_BYTES, MAX_MANIFEST_BYTES, MAX_VIDEO_BYTES, RecordingLoadError, validated, type RecordingSource } from './recordingSource.js';
 
 /** A plain zip's central directory: 65 535 entries of ~100 bytes are 6.5 MB; more is refused unread. */
 export const MAX_ZIP_DIRECTORY_BYTES = 64 * 1024 * 1024;
 /** A plain zip holds at most 65 535 entries (zip64 is refused). */
 export const MAX_ZIP_ENTRIES = 0xffff;
-/** A recording's video file (format `video`). */
-export const MAX_VIDEO_BYTES = 1024 * 1024 * 1024;
 
 async function bytesOf(blob: Blob, start: number, end: number): Promise<Uint8Array> {
   return new Uint8Array(await blob.slice(start, end).arrayBuffer());
@@ -64,6 +62,14 @@ export async function recordingFromZip(file: File): Promise<RecordingSource> {
         if (!entry) throw new RecordingLoadError(`frames[${index}]: no image`);
         try {
           return await entryBlob(file, entry, archive);
+        } catch (error) {
+          throw asLoadError(error);
+        }
+      },
+      async videoBlob() {
+        if (!manifest.video) throw new RecordingLoadError(`${manifestName}: no video`);
+        try {
+          return await entryBlob(file, media[0]!, archive);
         } catch (error) {
           throw asLoadError(error);
         }

@@ -2,9 +2,11 @@
 #   make app-demo   serve the app: http://localhost:5173/app/ and, for phones on the LAN,
 #                   https://<this machine>:5174/app/ (self-signed certificate, made once with
 #                   openssl); the bundled sample plays by default.
+#   make app-build  the app as a static site in dist/app/ (relative URLs, the sample beside it).
+#   make app-preview  serve that build at http://localhost:4173/app/ (what a static host serves).
 #   make soak       10 minutes of playback with flat memory (not part of make test).
 # The app's end-to-end tests (test/app/*.test.ts) run in `make test` with the other vitest files.
-.PHONY: app-demo soak app-typecheck
+.PHONY: app-demo app-build app-preview soak app-typecheck
 
 APP_PORT ?= 5173
 APP_CERT_DIR := node_modules/.lumbra-app-cert
@@ -18,6 +20,12 @@ $(APP_CERT): | install
 
 app-demo: install $(APP_CERT)
 	node --import tsx app/serve.ts --port $(APP_PORT) --cert $(APP_CERT) --key $(APP_CERT_DIR)/key.pem
+
+app-build: install
+	node --import tsx app/build.ts --out dist/app
+
+app-preview: app-build
+	npx vite preview -c app/vite.config.ts --outDir dist/app --port 4173 --strictPort
 
 app-typecheck: install
 	npx tsc -p app/tsconfig.json --noEmit

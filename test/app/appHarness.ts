@@ -41,9 +41,15 @@ export async function collectedEstimates(page: Page): Promise<LumbraEstimate[]> 
   return page.evaluate(() => (window as unknown as { __estimates: LumbraEstimate[] }).__estimates);
 }
 
-/** The canvas as the person sees it: 8-bit sRGB RGBA, rows top-down. */
+/**
+ * The rendered canvas as the person sees it, without the page's overlays: 8-bit sRGB RGBA, rows
+ * top-down. The HUD (swatches, plot, frame rate), the controls, the hint and the message box sit
+ * over the canvas and change every frame even while playback is paused, so an element screenshot
+ * with them in it differs between two captures of the same rendering (by up to 233 codes).
+ */
 export async function canvasPixels(page: Page): Promise<{ width: number; height: number; data: Uint8Array }> {
-  const png = pngjs.PNG.sync.read(await page.locator('#view').screenshot({ animations: 'disabled' }));
+  const hideOverlays = '#hud, #controls, #hint, #message { visibility: hidden !important; }';
+  const png = pngjs.PNG.sync.read(await page.locator('#view').screenshot({ animations: 'disabled', style: hideOverlays }));
   return { width: png.width, height: png.height, data: new Uint8Array(png.data.buffer, png.data.byteOffset, png.data.byteLength) };
 }
 

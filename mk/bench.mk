@@ -1,6 +1,15 @@
 # Benchmarks that need nothing beyond npm: `make bench-core` (SPA, estimator, filter; the same as
 # `npm run bench`) and `make bench-real-shadows` (reads ../shared/datasets/real-shadows).
-.PHONY: bench-real-shadows bench-core
+# `make bench` reruns every benchmark, one after the other (they time things: never in parallel):
+# each writes its bench/results/*.json and, where it has one, its docs/*.md page and figure.
+.PHONY: bench bench-real-shadows bench-core
+
+bench:
+	$(MAKE) bench-core
+	$(MAKE) bench-real-shadows
+	$(MAKE) bench-render
+	$(MAKE) bench-sampling
+	$(MAKE) bench-accuracy
 
 bench-core: install
 	npm run bench

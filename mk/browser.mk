@@ -3,7 +3,7 @@
 # This appends a set-up step to SETUP that installs the chromium package when it is missing
 # (as root, on Debian), so `make test` works on a fresh machine. `make bench-render` times the
 # renderer (bench/render.bench.ts).
-.PHONY: browser-setup bench-render
+.PHONY: bench-sampling browser-setup bench-render
 
 CHROMIUM_STAMP := node_modules/.lumbra-chromium.stamp
 SETUP += $(CHROMIUM_STAMP)
@@ -16,3 +16,6 @@ $(CHROMIUM_STAMP):
 
 bench-render: install $(CHROMIUM_STAMP)
 	node --import tsx bench/render.bench.ts
+
+bench-sampling: install $(CHROMIUM_STAMP)
+	node --import tsx bench/sampling.bench.ts

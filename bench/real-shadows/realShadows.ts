@@ -30,7 +30,7 @@ import { decodeImageFile } from '../../src/node/decodeImage.js';
 
 export const DATASET_DIR = new URL('../../../shared/datasets/real-shadows/', import.meta.url).pathname;
 
-interface PairSpec {
+export interface PairSpec {
   id: string;
   shadow_image: string;
   free_image: string;
@@ -74,6 +74,19 @@ export const lumbraModel: ShadowModel = (image, pair) =>
 
 /** The paper's plain method: plain patch means into the same equations. */
 export const plainModel: ShadowModel = (image, pair) => estimateRatio(image, plainMeasurement(image, pair.lit_patch), plainMeasurement(image, pair.shadow_patch));
+
+/** Median of one channel over a rectangle. */
+function channelMedian(image: LinearImage, r: [number, number, number, number], c: number): number {
+  const values = Array.from(rectPixelIndices(image, rect(r)), (p) => image.data[p * 3 + c]!).sort((a, b) => a - b);
+  const mid = values.length >> 1;
+  return values.length % 2 ? values[mid]! : 0.5 * (values[mid - 1]! + values[mid]!);
+}
+
+/** A variant tried and not kept: per-channel patch medians into the same equations. */
+export const ratioOfMediansModel: ShadowModel = (image, pair) => {
+  const medians = (r: [number, number, number, number]): PatchMeasurement => ({ meanLinear: [0, 1, 2].map((c) => channelMedian(image, r, c)) as Rgb });
+  return estimateRatio(image, medians(pair.lit_patch), medians(pair.shadow_patch));
+};
 
 /** A grey shadow of the right depth: the luminance ratio of the plain means, the same in every channel. */
 export const greyModel: ShadowModel = (image, pair) => {
@@ -143,8 +156,8 @@ export function composite(pair: LoadedPair, ratio: Rgb | null): Float64Array {
   return out;
 }
 
-export function scorePair(pair: LoadedPair, model: ShadowModel): PairScore {
-  const { ratio, status, warnings = [] } = model(pair.shadow, pair.spec);
+/** The protocol's score of one ratio: mean ΔE00 between the composite and the real shadow inside the mask. */
+export function scoreRatio(pair: LoadedPair, ratio: Rgb | null): { meanDeltaE00: number; maskPixels: number } {
   const virtual = composite(pair, ratio);
   const real = pair.shadow.data;
   let sum = 0;
@@ -156,5 +169,10 @@ export function scorePair(pair: LoadedPair, model: ShadowModel): PairScore {
     sum += deltaE00(a, b);
     count++;
   }
-  return { id: pair.spec.id, status, warnings, ratio, meanDeltaE00: sum / count, maskPixels: count };
+  return { meanDeltaE00: sum / count, maskPixels: count };
+}
+
+export function scorePair(pair: LoadedPair, model: ShadowModel): PairScore {
+  const { ratio, status, warnings = [] } = model(pair.shadow, pair.spec);
+  return { id: pair.spec.id, status, warnings, ratio, ...scoreRatio(pair, ratio) };
 }

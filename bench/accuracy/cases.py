@@ -56,11 +56,13 @@ CASES: list[Case] = [
     Case("interreflections-wall-paving-z40", 40, _wall("paving"), "scene-effect", max_depth=8, note="path depth 8: light bounced off the wall"),
 ]
 
-#: Each camera effect alone on top of the exact pipeline, then all of them (the default).
-#: EXACT: white balance exact, exposure settled (no lag in a still), no noise, linear float.
+#: "exact": the exact camera (white balance exact, exposure settled: no lag in a still, no noise,
+#: linear float) on the view with the texture divided out (TEXTURE_REMOVED). "textured": the same
+#: camera on the real textured view; then each camera effect alone on top of it, and all of them
+#: (the default).
 _EXACT_AE = EXACT.with_(auto_exposure=True)
 CAMERAS: dict[str, tuple[CameraEmulation, str]] = {
-    "exact": (_EXACT_AE, "linear float, no noise, white balance exact"),
+    "exact": (_EXACT_AE, "linear float, no noise, white balance exact, texture divided out (Mitsuba's albedo image)"),
     "srgb8": (_EXACT_AE.with_(srgb8=True), "8-bit sRGB (PNG)"),
     "noise": (_EXACT_AE.with_(noise=True), "sensor noise (Poissonian-Gaussian), linear"),
     "jpeg-q90": (_EXACT_AE.with_(srgb8=True, jpeg_quality=90), "8-bit sRGB, JPEG quality 90, 4:2:0"),
@@ -71,4 +73,11 @@ CAMERAS: dict[str, tuple[CameraEmulation, str]] = {
     "over-1ev": (_EXACT_AE.with_(srgb8=True, exposure_bias_ev=1.0), "1 EV over-exposed, 8-bit (bright patches clip)"),
     "default": (DEFAULT, "the live camera feed: auto-exposure, exact white balance, noise, 8-bit sRGB"),
     "recorded": (RECORDED, "recorded footage: the default feed, then JPEG 90, 4:2:0"),
+    # Last, so that the cameras above keep their noise seeds (a frame's seed is its index here);
+    # the report lists it second.
+    "textured": (_EXACT_AE, "as `exact`, on the real textured ground"),
 }
+
+#: The cameras that see the view with the ground's texture divided out (stills.Still.untextured):
+#: lit and shadow patch of exactly the same albedo, the paper's model (Sec. 3.2).
+TEXTURE_REMOVED = frozenset({"exact"})

@@ -102,37 +102,53 @@ def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_mani
     )
 
     # --- exact inputs ---------------------------------------------------------------------------------
-    exact_rows, exact_vals = [], []
+    exact_rows, exact_vals, textured_vals = [], [], []
     for c in model_cases:
         s = get(c, "exact")
+        tx = get(c, "textured")
         m = info[c]
         v = m["sky_visibility"]
         exact_vals.append(s["ratio_pct"] if s else None)
+        textured_vals.append(tx["ratio_pct"] if tx else None)
         exact_rows.append([
             c, _fmt(m["zenith_deg"], 1), _fmt(v.get("lit"), 3), _fmt(v.get("shadow"), 3), _fmt(m["lit_normal_dot_sun"], 3),
             _fmt(s and s["ratio_pct"], 3) if s else status.get((c, "exact", "true-v"), "—"),
             " / ".join(_pct_signed(100 * e, 3) for e in s["ratio_err"]) if s else "—",
             _fmt(s and s["sun_deg"], 3), _fmt(s and s["sky_deg"], 3), _pct_signed(s and s["sun_abs_pct"]), _pct_signed(s and s["sky_abs_pct"]),
+            _fmt(tx and tx["ratio_pct"], 3) if tx else status.get((c, "textured", "true-v"), "—"),
         ])
     worst_exact = max((x for x in exact_vals if x is not None), default=None)
+    worst_textured = max((x for x in textured_vals if x is not None), default=None)
+    worst_textured_case = model_cases[textured_vals.index(worst_textured)] if worst_textured is not None else "—"
     md.append("## Exact inputs\n")
     md.append(
-        "True sky visibilities, linear float frames, no noise, exact white balance, direct light only (the paper's model holds). "
+        "True sky visibilities, linear float frames, no noise, exact white balance, direct light only, and the ground's texture "
+        "divided out with Mitsuba's albedo image: both patches have exactly the same albedo, so the paper's model holds. "
+        "Mitsuba renders, beside each image, the albedo (`aov` integrator, `albedo`) at the very pixel samples of that image; "
+        "the image times the ground texture's mean albedo over that albedo, pixel by pixel, is the same view with every surface "
+        "of that one albedo (exact with direct light only, where a surface's radiance depends on its own albedo alone; "
+        "lumbra_scenes.render.Renders.with_uniform_albedo). "
         f"Goal: ratio ≤ {GOAL_EXACT_RATIO_PCT} %. Worst case: **{_fmt(worst_exact, 3)} %**"
         f" ({'meets' if worst_exact is not None and worst_exact <= GOAL_EXACT_RATIO_PCT else 'misses'} the goal); median "
         f"{_fmt(statistics.median([x for x in exact_vals if x is not None]), 3)} %, and "
-        f"{sum(1 for x in exact_vals if x is not None and x <= GOAL_EXACT_RATIO_PCT)} of {len(exact_vals)} scenes within it. What remains is "
-        "not the estimator's: both patches cover the same texture, but their pixels sample it with different perspective "
-        "weights, so their pixel-averaged albedos differ by a few tenths of a percent — most on grass, whose blade texture has "
-        "the most contrast (in grass-z40, 0.15–0.36 % per channel, read from Mitsuba's albedo image of the same view) — plus the "
-        "sky render's Monte Carlo noise.\n"
+        f"{sum(1 for x in exact_vals if x is not None and x <= GOAL_EXACT_RATIO_PCT)} of {len(exact_vals)} scenes within it. What remains "
+        "is Monte Carlo noise, nearly the same in every channel: of the ray-traced V written into the recording (1024 cosine-weighted "
+        "rays per pixel's ground point) and of the sky render. Checked once (2026-12-14, these seeds, the ratio recomputed from plain "
+        "patch means, which with the written V give lumbra's −0.19 % and +0.11 %): with V traced with 8192 rays per point instead, the "
+        "ratio of asphalt-z40 is off by −0.09 % (not −0.19 %) and that of paving-z40 by −0.08 % (not +0.11 %); "
+        "what is left then is the sky render's own noise (in paving-z40 its V in the shadow patch is 0.07 % above the 8192-ray V). The last column is "
+        "the same camera on the real textured ground (`textured`): both patches cover the same texture, but their pixels sample it "
+        "with different perspective weights, so their pixel-averaged albedos differ by a few tenths of a percent, which moves the "
+        f"ratio by up to {_fmt(worst_textured, 3)} % ({worst_textured_case}).\n"
     )
-    md.append(_table(["case", "zenith °", "V lit", "V shadow", "n·s", "ratio %", "ratio error r / g / b %", "sun °", "sky °", "abs sun %", "abs sky %"], exact_rows) + "\n")
+    md.append(_table(["case", "zenith °", "V lit", "V shadow", "n·s", "ratio %", "ratio error r / g / b %", "sun °", "sky °", "abs sun %", "abs sky %", "ratio %, textured"], exact_rows) + "\n")
 
     # --- camera effects -----------------------------------------------------------------------------
     cam_rows = []
     cam_summary = {}
-    for cam, (_, desc) in cameras.items():
+    # exact and textured first, the single effects (on top of textured) after them in their order.
+    for cam in sorted(cameras, key=lambda name: name not in ("exact", "textured")):
+        desc = cameras[cam][1]
         vals = [get(c, cam) for c in model_cases]
         ok = [v for v in vals if v]
         r_med, r_max = _agg([v["ratio_pct"] for v in ok])
@@ -147,7 +163,8 @@ def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_mani
     default_ok = d["ratio_pct_max"] is not None and d["ratio_pct_max"] <= GOAL_DEFAULT_RATIO_PCT and max(d["sun_deg_max"], d["sky_deg_max"]) <= GOAL_DEFAULT_CHROMA_DEG
     md.append("## Camera effects\n")
     md.append(
-        f"Each effect alone on top of the exact pipeline, then all together (`default`), over the {len(model_cases)} scenes above. "
+        "`exact` as above; `textured`, the same camera on the real textured ground; then each effect alone on top of `textured`, "
+        f"then all together (`default`), over the {len(model_cases)} scenes above. "
         f"Goal for `default`: ratio ≤ {GOAL_DEFAULT_RATIO_PCT} %, chromaticity ≤ {GOAL_DEFAULT_CHROMA_DEG}°. `default`: ratio median "
         f"{_fmt(d['ratio_pct_median'])} %, worst {_fmt(d['ratio_pct_max'])} %; sun {_fmt(d['sun_deg_max'])}°, sky {_fmt(d['sky_deg_max'])}° at worst "
         f"(**{'meets' if default_ok else 'misses'}** the goal). |abs| columns are medians of |error|.\n"
@@ -168,12 +185,14 @@ def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_mani
 
     # --- scene effects --------------------------------------------------------------------------------
     eff_rows = []
+    # These break the model on purpose (one through the texture; ρ̄'s error depends on every
+    # surface's albedo): on the real textured scene.
     for c in effect_cases:
-        for cam in ("exact", "default"):
+        for cam in ("textured", "default"):
             s = get(c, cam)
             eff_rows.append([c, info[c]["note"], f"`{cam}`", _fmt(s and s["ratio_pct"]), _fmt(s and s["sun_deg"]), _fmt(s and s["sky_deg"]), _pct_signed(s and s["sun_abs_pct"]), _pct_signed(s and s["sky_abs_pct"])])
     for variant, desc in (("v-1", "V = 1 assumed (the paper's open plane), true V < 1"), ("rho-default", "ρ̄ = 0.25 (Eq. 10) instead of the scene's own")):
-        for cam in ("exact", "default"):
+        for cam in ("textured", "default"):
             ok = [scored[(c, cam, variant)] for c in model_cases if (c, cam, variant) in scored]
             r_med, r_max = _agg([v["ratio_pct"] for v in ok])
             su = _agg([v["sun_abs_pct"] for v in ok])
@@ -182,7 +201,8 @@ def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_mani
     md.append("## What the model leaves out\n")
     md.append(
         "Interreflections (the paper ignores light bounced off other surfaces, Sec. 3.1), patches of \"the same material\" that "
-        "differ in their texture, sky visibility taken as 1 next to walls, and the paper's ρ̄ = 0.25. Rendered and scored as above.\n"
+        "differ in their texture, sky visibility taken as 1 next to walls, and the paper's ρ̄ = 0.25. Rendered and scored as above; "
+        "all on the real textured scene (`textured` and `default`), not with the texture divided out.\n"
     )
     md.append(_table(["scene", "what", "camera", "ratio %", "sun °", "sky °", "abs sun %", "abs sky %"], eff_rows) + "\n")
 
@@ -202,11 +222,12 @@ def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_mani
         md.append(seq_md)
 
     headline = (
-        f"exact inputs: worst ratio error {_fmt(worst_exact, 3)} % (goal ≤ {GOAL_EXACT_RATIO_PCT} %); default camera: ratio median {_fmt(d['ratio_pct_median'])} % / "
+        f"exact inputs: worst ratio error {_fmt(worst_exact, 3)} % (goal ≤ {GOAL_EXACT_RATIO_PCT} %; {_fmt(worst_textured, 3)} % with the real texture); "
+        f"default camera: ratio median {_fmt(d['ratio_pct_median'])} % / "
         f"worst {_fmt(d['ratio_pct_max'])} %, chromaticity worst sun {_fmt(d['sun_deg_max'])}° sky {_fmt(d['sky_deg_max'])}° (goal ≤ {GOAL_DEFAULT_RATIO_PCT} %, ≤ {GOAL_DEFAULT_CHROMA_DEG}°)"
     )
     md.insert(3, f"**Summary**: {headline}.\n\n![left: ratio error against sun zenith per camera effect; right: the sample recording's sun-to-sky ratio over time, truth and lumbra](images/accuracy.png)\n")
-    summary = {"exact_ratio_pct_max": worst_exact, "cameras": cam_summary, "sequence": seq_summary, "cases": {f"{c}|{cam}|{var}": v for (c, cam, var), v in scored.items()}}
+    summary = {"exact_ratio_pct_max": worst_exact, "textured_ratio_pct_max": worst_textured, "cameras": cam_summary, "sequence": seq_summary, "cases": {f"{c}|{cam}|{var}": v for (c, cam, var), v in scored.items()}}
     zen = {c: info[c]["zenith_deg"] for c in model_cases}
     return {"markdown": "\n".join(md), "summary": summary, "headline": headline, "scored": scored, "zenith": zen, "sequence_plot": plot_seq}
 
@@ -303,7 +324,7 @@ def plot(results: dict, path) -> None:
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), dpi=110)
     ax = axes[0]
     asphalt = sorted((c for c in zen if c.startswith("asphalt-z")), key=lambda c: zen[c])
-    for cam, style in (("exact", "o-"), ("srgb8", "s--"), ("noise", "v:"), ("default", "D-"), ("recorded", "^--")):
+    for cam, style in (("exact", "o-"), ("textured", "o:"), ("srgb8", "s--"), ("noise", "v:"), ("default", "D-"), ("recorded", "^--")):
         xs, ys = [], []
         for c in asphalt:
             s = scored.get((c, cam, "true-v"))

@@ -2,7 +2,8 @@
 
 1. Renders every scene of cases.CASES once (sun-only, sky-only; Mitsuba 3, llvm_ad_rgb) and writes
    it as a still recording under bench/accuracy/out/cases/<case>/, one frame per camera emulation of
-   cases.CAMERAS, with exact linear sidecars.
+   cases.CAMERAS, with exact linear sidecars; the `exact` frame is made from the view with the
+   texture divided out by Mitsuba's albedo images (cases.TEXTURE_REMOVED).
 2. Runs lumbra's estimator on them (bench/accuracy/estimateCases.ts: src/recording's patch sampling,
    src/estimate's estimator) and, for the time series, lumbra's command line on the bundled
    sample recording (`lumbra estimate --recording examples/sample-recording`, raw and filtered).
@@ -28,7 +29,7 @@ from pathlib import Path
 import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from cases import CAMERAS, CASES, INTRINSICS  # noqa: E402
+from cases import CAMERAS, CASES, INTRINSICS, TEXTURE_REMOVED  # noqa: E402
 
 from lumbra_scenes import stills  # noqa: E402
 from lumbra_scenes.fixtures import BENCH_DAY, BENCH_SITE  # noqa: E402
@@ -53,7 +54,7 @@ def generate_cases(spp_sun: int, spp_sky: int, only: list[str] | None = None) ->
         layout.spec.name = case.name
         still = stills.render_still(layout, spp_sun=spp_sun, spp_sky=spp_sky, max_depth=case.max_depth, seed=100 + i)
         out = OUT / "cases" / case.name
-        stills.write_still_recording(out, still, BENCH_SITE, t, pos, cameras, f"accuracy case {case.name}: {case.note}", {"name": "lumbra-scenes", "case": case.name}, write_linear=True, seed=100 + i)
+        stills.write_still_recording(out, still, BENCH_SITE, t, pos, cameras, f"accuracy case {case.name}: {case.note}", {"name": "lumbra-scenes", "case": case.name}, write_linear=True, seed=100 + i, untextured_cameras=TEXTURE_REMOVED)
         meta.append({
             "case": case.name,
             "kind": case.kind,

@@ -1,5 +1,6 @@
-"""Mitsuba 3 rendering of a SceneSpec: a sun-only image, a sky-only image and an albedo image per
-camera pose, all linear, plus ray-traced sky and sun visibility of points (the patches).
+"""Mitsuba 3 rendering of a SceneSpec: a sun-only image, a sky-only image and, for each, an albedo
+image through the same pixel samples, all linear, plus ray-traced sky and sun visibility of points
+(the patches).
 
 Light, in the renderer's units (the camera emulation later scales them per channel and frame):
 - the sun is a ``directional`` emitter of irradiance 1 (white): Mitsuba's ``irradiance`` is "the
@@ -17,6 +18,11 @@ transport); spectral variants would mix channels and break the per-channel model
 Integrator: ``path`` with max_depth 2 is direct light only — the paper's model (Sec. 3.1: "light
 reflected from other surfaces in the scene will be ignored"). A larger ``max_depth`` adds
 interreflections, which the benchmark reports as a separate effect.
+
+Albedo: the ``aov`` integrator's ``albedo`` output is the surface's diffuse reflectance where each
+camera sample lands. Rendered with the sampler, seed and sample count of the sun (or sky) image,
+its samples land exactly where that image's do (the pixel position is every integrator's first
+sampler draw), so image ÷ albedo cancels the texture sample by sample (Renders.with_uniform_albedo).
 
 References
 - Mitsuba 3 documentation, https://mitsuba.readthedocs.io/en/stable/src/generated/plugins_emitters.html
@@ -70,10 +76,15 @@ def _horizontal_rectangle(center_x: float, center_z: float, half_x: float, half_
     return T().translate([center_x, height, center_z]).rotate([1, 0, 0], -90).scale([half_x, half_z, 1.0])
 
 
+def ground_material(spec: SceneSpec) -> textures.Material:
+    """The ground's texture as scene_dict renders it (the first material made: seed spec.seed)."""
+    return textures.material(spec.ground_material, spec.seed)
+
+
 def scene_dict(spec: SceneSpec, light: str, max_depth: int = 2) -> dict:
     """The Mitsuba scene dictionary with one light: "sun", "sky" or "none" (for ray tests)."""
     d: dict = {"type": "scene", "integrator": {"type": "path", "max_depth": max_depth}}
-    materials: dict[str, textures.Material] = {}
+    materials: dict[str, textures.Material] = {spec.ground_material: ground_material(spec)}
 
     def mat(name: str) -> textures.Material:
         if name not in materials:
@@ -147,11 +158,33 @@ def sensor_dict(world_from_camera: np.ndarray, intr: Intrinsics, spp: int) -> di
 @dataclass
 class Renders:
     """Linear float32 images (H, W, 3) of one pose: under a unit white sun (E⊥sun = 1), under a
-    unit white sky (E⊥sky = 1), and the albedo of what each pixel sees."""
+    unit white sky (E⊥sky = 1), and the albedo of what each pixel sees, through the sun image's
+    pixel samples and through the sky image's (zeros when not rendered)."""
 
     sun: np.ndarray
     sky: np.ndarray
-    albedo: np.ndarray
+    sun_albedo: np.ndarray
+    sky_albedo: np.ndarray
+
+    def with_uniform_albedo(self, albedo_rgb) -> "Renders":
+        """The same view as if every surface had the albedo albedo_rgb: each image times albedo_rgb
+        over its own albedo image, pixel by pixel. Both went through the same samples, so within
+        a pixel the texture cancels sample by sample: the quotient is the ρ-weighted mean of the
+        samples' radiance per unit albedo — exactly E/π where the irradiance E is the same over
+        the pixel (a sunlit patch), the ρ-weighted mean of the Monte Carlo samples' V/π under the
+        sky. With direct light only (max_depth 2) a surface's radiance depends on its own albedo
+        alone, so this is the render of the scene with every surface of albedo albedo_rgb; with
+        interreflections the light bounced onto a point still comes from the textured scene."""
+        for name, albedo in (("sun", self.sun_albedo), ("sky", self.sky_albedo)):
+            if not np.all(albedo > 0.0):
+                raise ValueError(f"the {name} image's albedo is 0 in {int(np.sum(~(albedo > 0.0).all(axis=-1)))} pixels (not rendered, or no surface there): cannot divide the texture out")
+        rho = np.asarray(albedo_rgb, dtype=np.float64)
+        return Renders(
+            sun=(self.sun * (rho / self.sun_albedo)).astype(np.float32),
+            sky=(self.sky * (rho / self.sky_albedo)).astype(np.float32),
+            sun_albedo=np.broadcast_to(rho, self.sun.shape).astype(np.float32),
+            sky_albedo=np.broadcast_to(rho, self.sky.shape).astype(np.float32),
+        )
 
 
 class Renderer:
@@ -177,14 +210,16 @@ class Renderer:
 
     def render(self, world_from_camera: np.ndarray, intr: Intrinsics, spp_sun: int = 16, spp_sky: int = 64, seed: int = 0, albedo: bool = True) -> Renders:
         sensor = self._sensor(world_from_camera, intr)
-        sun = np.array(mi.render(self.scenes["sun"], sensor=sensor, spp=spp_sun, seed=2 * seed), dtype=np.float32)
-        sky = np.array(mi.render(self.scenes["sky"], sensor=sensor, spp=spp_sky, seed=2 * seed + 1), dtype=np.float32)
-        alb = (
-            np.array(mi.render(self.scenes["sky"], sensor=sensor, integrator=self._albedo_integrator, spp=spp_sky, seed=seed), dtype=np.float32)[..., -3:]
-            if albedo
-            else np.zeros_like(sun)
-        )
-        return Renders(sun=sun[..., :3], sky=sky[..., :3], albedo=alb)
+        images = {}
+        for light, spp, image_seed in (("sun", spp_sun, 2 * seed), ("sky", spp_sky, 2 * seed + 1)):
+            images[light] = np.array(mi.render(self.scenes[light], sensor=sensor, spp=spp, seed=image_seed), dtype=np.float32)[..., :3]
+            # Same sampler, seed and count as the image: the same pixel samples (module docstring).
+            images[f"{light}_albedo"] = (
+                np.array(mi.render(self.scenes[light], sensor=sensor, integrator=self._albedo_integrator, spp=spp, seed=image_seed), dtype=np.float32)[..., -3:]
+                if albedo
+                else np.zeros_like(images[light])
+            )
+        return Renders(**images)
 
     # --- ray-traced visibility -----------------------------------------------------------------
 

@@ -5,10 +5,17 @@ The per-patch V_s written into the recording is ray-traced from the very ground 
 frame's patch pixels see (pixel centres inside the patch, as src/recording/projection.ts selects
 them), so it is the V the patch's mean pixel holds; the area-weighted V over the whole disc goes
 into the ground truth beside it.
+
+A still also holds the same view with the ground's texture divided out (Renders.with_uniform_albedo,
+from Mitsuba's albedo images): every surface of the ground texture's mean albedo, so that a lit
+and a shadow patch have exactly the same albedo — the paper's model (Sec. 3.2) made exact, for
+the benchmark's "exact inputs".
 """
 from __future__ import annotations
 
+from collections.abc import Collection
 from dataclasses import dataclass
+from functools import cached_property
 from datetime import datetime
 from pathlib import Path
 
@@ -19,7 +26,7 @@ from .camera import CameraEmulation, CameraPipeline, FrameLight, EmulatedFrame
 from .geometry import Site
 from .layouts import Layout, check_layout
 from .recording import FrameRecord, ground_truth, manifest, patch_json, write_manifest
-from .render import Renderer, Renders, disc_points, patch_pixel_points
+from .render import Renderer, Renders, disc_points, ground_material, patch_pixel_points
 from .sun import iso_utc
 
 
@@ -31,6 +38,12 @@ class Still:
     sky_visibility_pixels: dict[str, float]
     sky_visibility_area: dict[str, float]
     sun_visibility: dict[str, float]
+
+    @cached_property
+    def untextured(self) -> Renders:
+        """The same view, every surface of the ground texture's mean albedo (no texture); made
+        when first asked for, so stills that never use it need no surface in every pixel."""
+        return self.renders.with_uniform_albedo(ground_material(self.layout.spec).mean_albedo)
 
 
 def render_still(layout: Layout, spp_sun: int = 64, spp_sky: int = 256, max_depth: int = 2, seed: int = 0, rays_per_point: int = 1024) -> Still:
@@ -60,19 +73,26 @@ def write_still_recording(
     sky_irradiance=daylight.CLEAR_SKY,
     write_linear: bool = False,
     seed: int = 0,
+    untextured_cameras: Collection[str] = (),
 ) -> Path:
     """One frame per camera emulation, named frames/<camera>.<png|jpg>. With write_linear, each
     frame also gets linear/<camera>.f32 (its exact linear values, float32 LE, H×W×3) named in the
     ground truth as linear_image; emulations without 8-bit output get a PNG of their 8-bit sRGB
-    encoding as the frame's image, so that the recording stays valid."""
+    encoding as the frame's image, so that the recording stays valid. The cameras named in
+    untextured_cameras see still.untextured instead of still.renders (ground truth
+    texture_removed: true); the light, and so the truth, is the same."""
     light = FrameLight(np.asarray(sun_irradiance, float), np.asarray(sky_irradiance, float), np.asarray(position["direction_world"], float))
     frames: list[FrameRecord] = []
     (out_dir / "frames").mkdir(parents=True, exist_ok=True)
+    unknown = set(untextured_cameras) - set(cameras)
+    if unknown:
+        raise ValueError(f"untextured_cameras names no camera: {sorted(unknown)}")
     for i, (name, emulation) in enumerate(cameras.items()):
-        em: EmulatedFrame = CameraPipeline(emulation, seed=seed * 1000 + i).frame(still.renders.sun, still.renders.sky, light)
+        renders = still.untextured if name in untextured_cameras else still.renders
+        em: EmulatedFrame = CameraPipeline(emulation, seed=seed * 1000 + i).frame(renders.sun, renders.sky, light)
         encoded, fmt = em.encoded, em.encoded_format
         if encoded is None:
-            preview = CameraPipeline(emulation.with_(srgb8=True, jpeg_quality=None, noise=False), seed=0).frame(still.renders.sun, still.renders.sky, light)
+            preview = CameraPipeline(emulation.with_(srgb8=True, jpeg_quality=None, noise=False), seed=0).frame(renders.sun, renders.sky, light)
             encoded, fmt = preview.encoded, preview.encoded_format
         image = f"frames/{name}.{'jpg' if fmt == 'jpeg' else 'png'}"
         (out_dir / image).write_bytes(encoded)
@@ -81,6 +101,7 @@ def write_still_recording(
             "exposure": em.exposure,
             "white_balance_gains": em.white_balance_gains,
             "clipped_fraction": em.clipped_fraction,
+            "texture_removed": name in untextured_cameras,
             "sky_visibility_area": {k: round(v, 6) for k, v in still.sky_visibility_area.items()},
         }
         if write_linear:

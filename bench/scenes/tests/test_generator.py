@@ -17,7 +17,7 @@ import pytest
 from lumbra_scenes import daylight, layouts, stills
 from lumbra_scenes.camera import EXACT, RECORDED, CameraPipeline, FrameLight, luminance, srgb_decode, srgb_encode, white_balance_gains
 from lumbra_scenes.geometry import Intrinsics, Site, SceneSpec, Sphere, project, unit, world_from_camera_look_at
-from lumbra_scenes.render import Renderer, patch_pixel_points
+from lumbra_scenes.render import Renderer, Renders, ground_material, patch_pixel_points
 from lumbra_scenes.sun import REPO_ROOT, sun_positions
 
 SUN = unit([0.55, 0.77, 0.32])  # zenith ≈ 39.6°
@@ -33,18 +33,36 @@ def test_emitter_units_on_open_ground(tiny_still):
     # Mitsuba docs: directional "irradiance" is E⊥; constant "radiance" L gives E = π·L on a
     # horizontal surface. The renderer uses E⊥sun = 1 and L = 1/π: on open lit ground the sun image
     # is ρ/π·(n·ŝ) and the sky image ρ/π·V with V ≈ 1 (Eq. 6). Tolerance 1 %: Monte Carlo noise
-    # and the albedo image's own sampling.
+    # (the sun image's albedo is tested exactly below).
     r = tiny_still.renders
     layout = tiny_still.layout
     lit = layout.spec.patches[0]
     idx, _ = patch_pixel_points(lit.center, lit.normal, lit.radius_m, layout.world_from_camera, layout.intrinsics)
     assert len(idx) >= 20
-    albedo = r.albedo.reshape(-1, 3)[idx].mean(0)
     sun = r.sun.reshape(-1, 3)[idx].mean(0)
     sky = r.sky.reshape(-1, 3)[idx].mean(0)
-    np.testing.assert_allclose(sun, albedo / np.pi * SUN[1], rtol=0.01)
+    np.testing.assert_allclose(sun, r.sun_albedo.reshape(-1, 3)[idx].mean(0) / np.pi * SUN[1], rtol=0.01)
     v = tiny_still.sky_visibility_pixels[lit.id]
-    np.testing.assert_allclose(sky, albedo / np.pi * v, rtol=0.01)
+    np.testing.assert_allclose(sky, r.sky_albedo.reshape(-1, 3)[idx].mean(0) / np.pi * v, rtol=0.01)
+
+
+def test_albedo_images_divide_the_texture_out_pixel_by_pixel(tiny_still):
+    # The albedo images go through the very pixel samples of their sun and sky images, so on a
+    # sunlit patch (one irradiance E = n·ŝ over it) every pixel of the untextured sun image is
+    # ρ_c/π·(n·ŝ) (Eq. 6) to float precision, although the asphalt under it varies by tens of
+    # percent; an albedo image through other samples leaves a few percent per pixel. Under the
+    # sky, the untextured patch holds ρ_c/π·V (Eq. 5–6) within the 1 % of Monte Carlo noise.
+    layout, r, u = tiny_still.layout, tiny_still.renders, tiny_still.untextured
+    rho = ground_material(layout.spec).mean_albedo
+    lit = layout.spec.patches[0]
+    idx, _ = patch_pixel_points(lit.center, lit.normal, lit.radius_m, layout.world_from_camera, layout.intrinsics)
+    textured = r.sun.reshape(-1, 3)[idx]
+    assert (textured.max(0) / textured.min(0) > 1.2).all()  # the texture is there to divide out
+    np.testing.assert_allclose(u.sun.reshape(-1, 3)[idx], np.broadcast_to(rho / np.pi * SUN[1], (len(idx), 3)), rtol=2e-6)
+    v = tiny_still.sky_visibility_pixels[lit.id]
+    np.testing.assert_allclose(u.sky.reshape(-1, 3)[idx].mean(0), rho / np.pi * v, rtol=0.01)
+    with pytest.raises(ValueError, match="albedo is 0"):
+        Renders(r.sun, r.sky, np.zeros_like(r.sun), r.sky_albedo).with_uniform_albedo(rho)
 
 
 def test_ray_traced_sky_visibility_matches_the_render(tiny_still):
@@ -54,7 +72,7 @@ def test_ray_traced_sky_visibility_matches_the_render(tiny_still):
     layout = tiny_still.layout
     for patch in layout.spec.patches:
         idx, _ = patch_pixel_points(patch.center, patch.normal, patch.radius_m, layout.world_from_camera, layout.intrinsics)
-        v_render = np.pi * r.sky.reshape(-1, 3)[idx].mean(0) / r.albedo.reshape(-1, 3)[idx].mean(0)
+        v_render = np.pi * r.sky.reshape(-1, 3)[idx].mean(0) / r.sky_albedo.reshape(-1, 3)[idx].mean(0)
         np.testing.assert_allclose(v_render, tiny_still.sky_visibility_pixels[patch.id], rtol=0.015)
     assert tiny_still.sky_visibility_pixels["shadow"] < 0.95
     assert tiny_still.sun_visibility == {"lit": 1.0, "shadow": 0.0}
@@ -140,10 +158,18 @@ def test_written_recording_is_valid_for_lumbra(tiny_still, tmp_path):
     site = Site(latitude_deg=30.0444, longitude_deg=31.2357, elevation_m=23.0)
     t = datetime(2025, 6, 21, 7, 0, 0, tzinfo=timezone.utc)
     pos = {"zenith_deg": 39.6, "apparent_zenith_deg": 39.6, "azimuth_deg": 120.0, "direction_world": SUN.tolist()}
-    out = stills.write_still_recording(tmp_path / "tiny", tiny_still, site, t, pos, {"recorded": RECORDED, "exact": EXACT}, "tiny test scene", {"name": "lumbra-scenes-test"}, write_linear=True)
+    cameras = {"recorded": RECORDED, "exact": EXACT, "exact-untextured": EXACT}
+    out = stills.write_still_recording(tmp_path / "tiny", tiny_still, site, t, pos, cameras, "tiny test scene", {"name": "lumbra-scenes-test"}, write_linear=True, untextured_cameras=["exact-untextured"])
     done = subprocess.run(["node", "--import", "tsx", "bench/scenes/validateRecordings.ts", str(out)], cwd=REPO_ROOT, capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stdout + done.stderr
     assert (out / "linear" / "exact.f32").stat().st_size == 96 * 72 * 3 * 4
+    # The untextured camera's frame is the untextured renders under the same light and gains.
+    light = FrameLight(daylight.CLEAR_SUN, daylight.CLEAR_SKY, SUN)
+    for name, renders in (("exact", tiny_still.renders), ("exact-untextured", tiny_still.untextured)):
+        written = np.fromfile(out / "linear" / f"{name}.f32", dtype="<f4").reshape(72, 96, 3)
+        np.testing.assert_array_equal(written, CameraPipeline(EXACT).frame(renders.sun, renders.sky, light).linear)
+    with pytest.raises(ValueError, match="names no camera"):
+        stills.write_still_recording(tmp_path / "bad", tiny_still, site, t, pos, cameras, "tiny", {"name": "t"}, untextured_cameras=["nope"])
     # The recorded-footage emulation wrote a JPEG; its truth is the light times the camera's gains.
     import json
 
@@ -152,4 +178,5 @@ def test_written_recording_is_valid_for_lumbra(tiny_still, tmp_path):
     gain = gt["exposure"] * np.asarray(gt["white_balance_gains"])
     np.testing.assert_allclose(gt["sun_irradiance"], gain * daylight.CLEAR_SUN, rtol=1e-6)
     assert doc["frames"][0]["image"].endswith(".jpg")
+    assert [f["ground_truth"]["texture_removed"] for f in doc["frames"]] == [False, False, True]
     assert luminance(np.asarray(gt["sky_irradiance"])) > 0

@@ -53,7 +53,8 @@ describe('the app as a static site', () => {
     const page = await context.newPage();
     const errors: string[] = [];
     page.on('pageerror', (error) => errors.push(error.message));
-    await page.goto(`http://127.0.0.1:${address.port}${SUB_PATH}app/index.html`);
+    // Every frame in turn (not real time), so that a loaded machine still measures the clear part.
+    await page.goto(`http://127.0.0.1:${address.port}${SUB_PATH}app/index.html?pace=every-frame`);
     await page.waitForFunction(() => !!(window as unknown as { lumbra?: unknown }).lumbra, undefined, { timeout: 60_000 });
     await collectEstimates(page);
     await page.waitForFunction(() => (window as unknown as { __estimates: unknown[] }).__estimates.length >= 20, undefined, { timeout: 120_000, polling: 200 });

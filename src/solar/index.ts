@@ -6,3 +6,4 @@ export * from './solarPosition.js';
 export * from './sunDirection.js';
 export * from './magneticDeclination.js';
 export * from './heading.js';
+export * from './shadowHeading.js';

@@ -40,6 +40,10 @@ export class PatchFootprint {
 
   private readonly vertexCount: number;
   private readonly world: Float64Array;
+  /** Where the outline is moved to (world metres), added to every vertex (`setWorldOffset`). */
+  private offsetX = 0;
+  private offsetY = 0;
+  private offsetZ = 0;
   private readonly camera: Float64Array;
   /** Ping-pong buffers for the clipped polygons (u, v or x, y, z), with room for clipping. */
   private polygon: Float64Array;
@@ -63,6 +67,17 @@ export class PatchFootprint {
     this.scratch = new Float64Array(room);
   }
 
+  /**
+   * Moves the world outline by (x, y, z) metres from where it was made (a WebXR anchor that the
+   * tracker corrected: the patch follows it without being made again). No allocation.
+   */
+  setWorldOffset(x: number, y: number, z: number): void {
+    if (!Number.isFinite(x) || !Number.isFinite(y) || !Number.isFinite(z)) throw new RangeError(`a patch offset must be finite, got [${x}, ${y}, ${z}]`);
+    this.offsetX = x;
+    this.offsetY = y;
+    this.offsetZ = z;
+  }
+
   /** Projects through `camera`; sets every field. Returns the status. */
   project(camera: SamplerCamera, minPixelCount = DEFAULT_MIN_PIXEL_COUNT, nearPlaneM = DEFAULT_NEAR_PLANE_M): ProjectionStatus {
     const { width, height } = camera.intrinsics;
@@ -70,7 +85,7 @@ export class PatchFootprint {
     const n = this.vertexCount;
     let behind = 0;
     for (let i = 0; i < n; i++) {
-      const x = this.world[3 * i]!, y = this.world[3 * i + 1]!, z = this.world[3 * i + 2]!;
+      const x = this.world[3 * i]! + this.offsetX, y = this.world[3 * i + 1]! + this.offsetY, z = this.world[3 * i + 2]! + this.offsetZ;
       // transformPoint (projection.ts), term by term.
       this.camera[3 * i] = m[0]! * x + m[4]! * y + m[8]! * z + m[12]!;
       this.camera[3 * i + 1] = m[1]! * x + m[5]! * y + m[9]! * z + m[13]!;

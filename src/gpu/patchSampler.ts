@@ -143,6 +143,19 @@ export class PatchSampler extends TypedEventEmitter<SamplerEventMap> {
   }
 
   /**
+   * Moves world patch `index` by `offsetWorld` metres from the shape it was given, from the next
+   * submit on (WebXR: its anchor moved). The pairs, the filter's history and the results' layout
+   * stay; nothing is allocated, so it may be called every frame.
+   */
+  setWorldPatchOffset(index: number, offsetWorld: Readonly<ArrayLike<number>>): void {
+    this.checkLive();
+    const prepared = this.prepared[index];
+    if (!prepared) throw new RangeError(`setWorldPatchOffset: there is no patch ${index} (${this.prepared.length} patches)`);
+    if (!prepared.isWorld) throw new RangeError(`setWorldPatchOffset: patch "${prepared.source.id}" is an image patch`);
+    prepared.footprint.setWorldOffset(offsetWorld[0]!, offsetWorld[1]!, offsetWorld[2]!);
+  }
+
+  /**
    * Replaces the patches (≤ 16). Image patches are tracked from the next submitted frame on, which
    * must show them where they were drawn. Allocates: call when the patches change.
    */

@@ -23,6 +23,8 @@ export interface SampleFramesArgs {
   frames: FrameArgs[];
   patches: SamplerPatch[];
   options?: Partial<PatchSamplerOptions>;
+  /** World patches moved (`setWorldPatchOffset`) just before frame `beforeFrame` is submitted. */
+  offsets?: { beforeFrame: number; index: number; offsetWorld: [number, number, number] }[];
 }
 
 export interface SampleFramesResult {
@@ -53,7 +55,8 @@ async function sampleFrames(args: SampleFramesArgs): Promise<SampleFramesResult>
   try {
     sampler.setPatches(args.patches);
     const collect = (r: SampleResult): void => void results.push(copyResult(r));
-    for (const f of args.frames) {
+    for (const [i, f] of args.frames.entries()) {
+      for (const o of args.offsets ?? []) if (o.beforeFrame === i) sampler.setWorldPatchOffset(o.index, o.offsetWorld);
       uploader.uploadPixels(bytesFromBase64(f.pixels), f.width, f.height, frame);
       frame.camera = f.camera;
       frame.timeMs = results.length;

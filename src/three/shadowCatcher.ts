@@ -10,7 +10,7 @@ import { Mesh, PlaneGeometry, ShaderMaterial, UniformsUtils, type BufferGeometry
 import type { DaylightRig, SkyShadowDependent } from './daylightRig.js';
 import { SkyVisibilityMap } from './skyVisibilityMap.js';
 import { SHADOW_CATCHER_SHADER } from './shaders/shadowCatcherShader.js';
-import type { VideoBackground } from './videoBackground.js';
+import { setVideoDecodeDefine, type VideoBackground } from './videoBackground.js';
 
 export interface ShadowCatcherOptions {
   /** The surface's geometry, object frame; default a level square `size` wide (world units). */
@@ -37,6 +37,7 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   /** The baked sky visibility, or null when the catcher loops over the sky lights per pixel. */
   readonly skyVisibilityMap: SkyVisibilityMap | null;
   private readonly rig: DaylightRig;
+  private readonly background: VideoBackground;
 
   constructor(rig: DaylightRig, background: VideoBackground, options: ShadowCatcherOptions = {}) {
     let geometry = options.geometry;
@@ -63,11 +64,17 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     });
     super(geometry, material);
     this.rig = rig;
+    this.background = background;
     this.skyVisibilityMap = skyVisibilityMap;
     if (skyVisibilityMap) rig.addSkyShadowDependent(this);
     this.name = 'ShadowCatcher';
     this.castShadow = false; // a real surface: it receives, never casts
     this.receiveShadow = true;
+  }
+
+  /** Follows the background's decode (it may switch, e.g. to a raw WebXR camera texture). */
+  override onBeforeRender(): void {
+    setVideoDecodeDefine(this.material, this.background.decode);
   }
 
   /** σ*_s, [0, 1]. */

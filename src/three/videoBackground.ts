@@ -25,14 +25,26 @@ export interface VideoBackgroundOptions {
    * `texture.colorSpace = SRGBColorSpace` for camera frames). 'shader': the texture holds sRGB
    * bytes but is not marked so (e.g. a raw WebXR camera texture); the shader decodes it.
    */
-  decode?: 'texture' | 'shader';
+  decode?: VideoDecode;
+}
+
+export type VideoDecode = 'texture' | 'shader';
+
+/** Sets a video-reading material's decode define (`LUMBRA_VIDEO_DECODE_IN_SHADER`); true if it changed. */
+export function setVideoDecodeDefine(material: ShaderMaterial, decode: VideoDecode): boolean {
+  const has = material.defines['LUMBRA_VIDEO_DECODE_IN_SHADER'] !== undefined;
+  if (has === (decode === 'shader')) return false;
+  if (decode === 'shader') material.defines['LUMBRA_VIDEO_DECODE_IN_SHADER'] = '';
+  else delete material.defines['LUMBRA_VIDEO_DECODE_IN_SHADER'];
+  material.needsUpdate = true; // one new program variant, compiled once
+  return true;
 }
 
 export class VideoBackground extends Mesh<BufferGeometry, ShaderMaterial> {
   readonly isVideoBackground = true;
   /** Shared with every ShadowCatcher built on this background. */
   readonly videoUniforms: VideoUniforms;
-  readonly decode: 'texture' | 'shader';
+  private decodeMode: VideoDecode;
 
   constructor(texture: Texture | null, options: VideoBackgroundOptions = {}) {
     const geometry = new BufferGeometry();
@@ -54,12 +66,25 @@ export class VideoBackground extends Mesh<BufferGeometry, ShaderMaterial> {
     });
     super(geometry, material);
     this.videoUniforms = videoUniforms;
-    this.decode = decode;
+    this.decodeMode = decode;
     this.name = 'VideoBackground';
     this.frustumCulled = false;
     this.renderOrder = VIDEO_BACKGROUND_RENDER_ORDER;
     this.castShadow = false;
     this.receiveShadow = false;
+  }
+
+  /**
+   * How the image is decoded (see the option). Settable: a source that changes kind (recorded
+   * frames, then a raw WebXR camera texture) switches it; shadow catchers on this background follow.
+   */
+  get decode(): VideoDecode {
+    return this.decodeMode;
+  }
+
+  set decode(decode: VideoDecode) {
+    this.decodeMode = decode;
+    setVideoDecodeDefine(this.material, decode);
   }
 
   /** The camera image. Mark 8-bit frames `SRGBColorSpace` (with decode 'texture'). */

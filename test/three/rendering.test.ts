@@ -79,8 +79,11 @@ describe('DaylightRig on a level white Lambertian plane (Eq. 14)', () => {
 });
 
 describe('ShadowCatcher (Eq. 15)', () => {
-  it('is the identity on the video, ±1/255, with nothing on it (perspective view)', async () => {
-    const r = await run('catcherIdentity', { sunIrradiance: [1.5, 1.3, 1.0], skyIrradiance: [0.3, 0.35, 0.45], sunDirectionWorld: [0.3, 0.8, -0.5], skyLightCount: 16 });
+  it.each([
+    ['an sRGB-marked texture', false],
+    ['a raw texture after switching the background to decode in the shader (WebXR camera images)', true],
+  ])('is the identity on the video, ±1/255, with nothing on it (perspective view): %s', async (_, switchToRawVideo) => {
+    const r = await run('catcherIdentity', { sunIrradiance: [1.5, 1.3, 1.0], skyIrradiance: [0.3, 0.35, 0.45], sunDirectionWorld: [0.3, 0.8, -0.5], skyLightCount: 16, switchToRawVideo });
     expect(r.shaderErrors).toEqual([]);
     expect(r.glErrors).toEqual([]);
     let worst = 0;

@@ -18,6 +18,7 @@ import {
   Mesh,
   MeshLambertMaterial,
   MeshStandardMaterial,
+  NoColorSpace,
   OrthographicCamera,
   PerspectiveCamera,
   PlaneGeometry,
@@ -130,7 +131,7 @@ const scenarios = {
    * The video background and a catcher seen in perspective, nothing on the catcher: the canvas
    * and the video frame, both sRGB 8-bit, full frame.
    */
-  catcherIdentity(args: DaylightArgs) {
+  catcherIdentity(args: DaylightArgs & { switchToRawVideo?: boolean }) {
     const width = 96;
     const height = 72;
     const renderer = createTestRenderer(width, height);
@@ -147,6 +148,14 @@ const scenarios = {
     camera.lookAt(0, 0, 0);
     rig.update(renderer);
     renderer.render(scene, camera);
+    if (args.switchToRawVideo) {
+      // The same bytes as a raw texture (no sRGB sampler: a WebXR camera image), decoded in the
+      // shaders after a switch of the background's decode, which the catcher must follow.
+      video.colorSpace = NoColorSpace;
+      video.needsUpdate = true;
+      background.decode = 'shader';
+      renderer.render(scene, camera);
+    }
     const pixels = readCanvasRgba8(renderer);
     // Again without the background, on black: where the catcher draws, it alone shows the video.
     background.visible = false;

@@ -2,6 +2,7 @@
  * What every mode (playback, camera, WebXR) plugs into: the shared view, estimator, HUD and page
  * API (`AppContext`), and the few things the app asks of a mode (`AppMode`).
  */
+/// <reference types="webxr" />
 import type { WebGLRenderer } from 'three';
 import type { RecordingFrame } from '../../src/index.js';
 import type { AugmentedView } from './augmentedView.js';
@@ -21,8 +22,8 @@ export interface AppContext {
 
 export interface AppMode {
   readonly kind: Exclude<AppModeKind, 'starting'>;
-  /** Every animation frame, before the render: show a new frame and submit it for measuring. */
-  frame(nowMs: number): void;
+  /** Every animation frame, before the render: show a new frame and submit it for measuring (`xrFrame` in a WebXR session). */
+  frame(nowMs: number, xrFrame?: XRFrame): void;
   /** Seconds into the session of the frame submitted with `tag`. */
   frameTimeS(tag: number): number;
   /** The recording frame with `tag` (for its ground truth), or null. */
@@ -34,5 +35,7 @@ export interface AppMode {
   play(): void;
   pause(): void;
   seek(index: number): void;
+  /** Camera and XR modes: take the next two taps as a heading calibration. */
+  startHeadingCalibration?(): void;
   dispose(): void;
 }

@@ -125,6 +125,11 @@ export class AugmentedView {
     }
   }
 
+  /** Moves outline `index` by `offsetWorld` metres from where it was drawn (its anchor moved). */
+  setPatchOutlineOffset(index: number, offsetWorld: Readonly<Vec3>): void {
+    this.patchOutlines[index]?.position.fromArray(offsetWorld);
+  }
+
   /** Where the ray from the camera through pixel (u, v) of the frame meets the ground, or null. */
   groundPointAtPixel(u: number, v: number, width: number, height: number, target: Vec3): Vec3 | null {
     const ndc = new Vector3((2 * u) / width - 1, 1 - (2 * v) / height, 0.5).unproject(this.camera);

@@ -26,6 +26,7 @@ import {
 } from '../../src/index.js';
 import type { ImageSamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
+import { HeadingCalibration } from './headingCalibration.js';
 
 export const CAMERA_HEIGHT_M = 1.4;
 export const NOMINAL_HORIZONTAL_FOV_DEG = 65;
@@ -54,6 +55,20 @@ function discRegion(cx: number, cy: number, r: number, n = 16): number[] {
   return out;
 }
 
+/** The place: the URL's `lat`/`lon`, else geolocation (3 s at most), else the fallback. */
+export async function placeFromParams(params: URLSearchParams): Promise<{ latitudeDeg: number; longitudeDeg: number }> {
+  const lat = Number(params.get('lat'));
+  const lon = Number(params.get('lon'));
+  const given = params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180 ? { latitudeDeg: lat, longitudeDeg: lon } : null;
+  return given ?? (await geolocate(3000)) ?? FALLBACK_LOCATION;
+}
+
+/** The URL's `time` (UTC ms), or null: now. */
+export function fixedTimeFromParams(params: URLSearchParams): number | null {
+  const time = params.has('time') ? Date.parse(params.get('time')!) : Number.NaN;
+  return Number.isFinite(time) ? time : null;
+}
+
 export class CameraMode implements AppMode {
   readonly kind = 'camera' as const;
   private readonly intrinsics: CameraIntrinsics;
@@ -68,6 +83,10 @@ export class CameraMode implements AppMode {
   private worldYawDeg = 0;
   private pitchDownDeg = DEFAULT_PITCH_DOWN_DEG;
   private readonly taps: { u: number; v: number }[] = [];
+  /** The heading calibration's next tap, or null; after one, the compass no longer sets the yaw. */
+  private calibrating: 'foot' | 'tip' | null = null;
+  private calibrated = false;
+  private readonly calibration = new HeadingCalibration();
   private readonly stopHeading: () => void;
   private readonly onOrientation = (event: DeviceOrientationEvent): void => {
     // beta 90°: the phone upright, the camera level; beta 45°: looking 45° down.
@@ -95,7 +114,7 @@ export class CameraMode implements AppMode {
     app.hud.setHint('Tap a sunlit patch of ground, then a shadowed patch of the same ground.');
     const declination = magneticDeclination({ ...location, timeMs: this.nowMs() }).declinationDeg;
     this.stopHeading = watchHeading(window, (reading) => {
-      if (reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
+      if (this.calibrated || reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
       this.worldYawDeg = worldYawDegFromForwardAzimuth(trueHeadingDeg(reading.magneticHeadingDeg, declination));
       this.lastSunMs = -Infinity;
     });
@@ -114,12 +133,7 @@ export class CameraMode implements AppMode {
     document.body.append(video);
     await video.play();
     while (video.videoWidth === 0) await new Promise((r) => setTimeout(r, 20));
-    const lat = Number(params.get('lat'));
-    const lon = Number(params.get('lon'));
-    const given = params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180 ? { latitudeDeg: lat, longitudeDeg: lon } : null;
-    const location = given ?? (await geolocate(3000)) ?? FALLBACK_LOCATION;
-    const time = params.has('time') ? Date.parse(params.get('time')!) : Number.NaN;
-    return new CameraMode(app, video, stream, location, Number.isFinite(time) ? time : null);
+    return new CameraMode(app, video, stream, await placeFromParams(params), fixedTimeFromParams(params));
   }
 
   private nowMs(): number {
@@ -175,7 +189,38 @@ export class CameraMode implements AppMode {
     return `camera ${this.intrinsics.width}×${this.intrinsics.height} · ${this.location.latitudeDeg.toFixed(2)}°, ${this.location.longitudeDeg.toFixed(2)}°`;
   }
 
+  /**
+   * The next two taps: the foot of an upright object and the tip of its shadow, on the ground
+   * under the assumed pose (level ground 1.4 m below, the device's tilt): the yaw from them is as
+   * good as that pose, and it replaces the compass's.
+   */
+  startHeadingCalibration(): void {
+    this.calibrating = 'foot';
+    this.app.hud.setHint('Heading: tap the foot of an upright object standing in the sun.');
+  }
+
+  private calibrationTap(u: number, v: number): void {
+    const { width, height } = this.intrinsics;
+    const hit = this.app.view.groundPointAtPixel(u * width, v * height, width, height, this.point);
+    if (!hit) return void this.app.hud.setHint('That is not on the ground: tap lower in the image.');
+    if (this.calibrating === 'foot') {
+      this.calibration.setFoot(hit);
+      this.calibrating = 'tip';
+      return void this.app.hud.setHint('Now tap the tip of its shadow.');
+    }
+    this.calibrating = null;
+    this.position = solarPosition({ timeMs: this.nowMs(), ...this.location }, this.position);
+    const result = this.calibration.finish(hit, this.position);
+    if (result.status === 'ok') {
+      this.worldYawDeg = result.worldYawDeg;
+      this.calibrated = true;
+      this.lastSunMs = -Infinity;
+    }
+    this.app.hud.setHint(result.status === 'ok' ? `Heading set from the shadow: ${result.reason}.` : `No heading: ${result.reason}.`);
+  }
+
   tap(u: number, v: number): void {
+    if (this.calibrating) return this.calibrationTap(u, v);
     const { width, height } = this.intrinsics;
     const n = this.taps.length;
     const placing = n === 2 || n >= 5;

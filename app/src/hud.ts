@@ -44,6 +44,8 @@ export class Hud {
   private readonly fps = element('fps');
   private readonly frameLabel = element('frame-label');
   private readonly hint = element('hint');
+  private readonly xrStatus = element('xr-status');
+  private readonly calibrate = element<HTMLButtonElement>('calibrate-heading');
   private lastUpdateMs = -Infinity;
   private frameIntervalMs = 0;
   private lastFrameMs = Number.NaN;
@@ -83,6 +85,17 @@ export class Hud {
     this.fps.textContent = `${this.framesPerSecond.toFixed(1)} fps`;
     this.frameLabel.textContent = frameText;
     this.plot.draw();
+  }
+
+  /** XR mode's lines (status, heading, the browser's light beside lumbra's); '' hides them. */
+  setXrStatus(text: string): void {
+    this.xrStatus.textContent = text;
+    this.xrStatus.hidden = text === '';
+  }
+
+  /** Shows the heading-calibration button (camera and XR modes). */
+  setCalibrationOffered(offered: boolean): void {
+    this.calibrate.hidden = !offered;
   }
 
   setHint(text: string): void {

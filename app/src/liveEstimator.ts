@@ -17,7 +17,7 @@ import {
   type PairInput,
   type Vec3,
 } from '../../src/index.js';
-import { createSamplerFrame, FrameUploader, PatchSampler, type PatchResult, type SampleResult, type SamplerCamera, type SamplerPatch } from '../../src/gpu/index.js';
+import { createSamplerFrame, FrameUploader, PatchSampler, type PatchResult, type SampleResult, type SamplerCamera, type SamplerFrame, type SamplerPatch } from '../../src/gpu/index.js';
 
 const RING = 8;
 
@@ -90,6 +90,12 @@ export class LiveEstimator {
     const frame = this.uploader.upload(source, width, height, this.frame);
     frame.camera = camera;
     frame.timeMs = timeMs;
+    this.submitFrame(frame, sunDirectionWorld, tag);
+  }
+
+  /** As `submit`, for a frame whose texture the caller has (a WebXR camera image), camera set. */
+  submitFrame(frame: SamplerFrame, sunDirectionWorld: Readonly<Vec3>, tag: number): void {
+    if (this.pairs.length === 0 || !this.sampler.isReady) return;
     const n = this.sampler.submit(frame);
     if (n < 0) return;
     const slot = n % RING;

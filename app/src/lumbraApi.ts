@@ -4,6 +4,7 @@
  * event on `events` fires after each update. Controls drive the same code as the buttons.
  */
 import type { DaylightFilterStatus, EstimateStatus, FilteredDaylight, DaylightEstimate, RecordingFrame, Vec3 } from '../../src/index.js';
+import type { LumbraXrState } from './xrState.js';
 
 export type AppModeKind = 'starting' | 'playback' | 'camera' | 'xr';
 
@@ -53,6 +54,10 @@ export interface LumbraPageApi {
   setObjectPresent(present: boolean): void;
   /** Puts the object's foot at a world point on the ground. */
   placeObject(pointWorld: Vec3): void;
+  /** WebXR mode's state (app/src/xrState.ts) while it runs, else null. */
+  xr: LumbraXrState | null;
+  /** Camera and XR modes: the next two taps are an upright object's foot and its shadow's tip. */
+  startHeadingCalibration(): void;
   /** GPU objects alive (three.js `renderer.info`), for leak checks. */
   stats(): { geometries: number; textures: number; programs: number };
 }

@@ -41,7 +41,7 @@ export class LumbraApp implements AppContext {
     this.estimator = new LiveEstimator(this.view.gl, options.meanAlbedo === undefined ? {} : { meanAlbedo: options.meanAlbedo });
     this.setObject(options.objectKind);
     this.api = this.createApi();
-    this.view.renderer.setAnimationLoop((now) => this.onAnimationFrame(now));
+    this.view.renderer.setAnimationLoop((now, xrFrame) => this.onAnimationFrame(now, xrFrame));
   }
 
   get renderer(): WebGLRenderer {
@@ -61,6 +61,7 @@ export class LumbraApp implements AppContext {
     this.hud.plot.reset();
     this.mode = make(this);
     this.api.mode = this.mode.kind;
+    this.hud.setCalibrationOffered(this.mode.startHeadingCalibration !== undefined);
   }
 
   setObject(kind: ObjectKind): void {
@@ -103,14 +104,17 @@ export class LumbraApp implements AppContext {
     api.events.dispatchEvent(this.estimateEvent);
   };
 
-  private onAnimationFrame(nowMs: number): void {
+  private onAnimationFrame(nowMs: number, xrFrame?: XRFrame): void {
     const { estimator, view, hud, api } = this;
     const mode = this.mode;
+    // In a WebXR session three.js has bound the XR layer's framebuffer; resetState forgets it.
+    const target = this.renderer.getRenderTarget();
     hud.tick(nowMs);
-    mode?.frame(nowMs);
+    mode?.frame(nowMs, xrFrame);
     if (mode) {
       estimator.poll(this.onEstimate);
       this.renderer.resetState(); // the read-back leaves the sampler's bindings behind
+      this.renderer.setRenderTarget(target);
     }
     view.render();
     api.fps = hud.framesPerSecond;
@@ -139,6 +143,8 @@ export class LumbraApp implements AppContext {
         this.view.rig.invalidateShadows();
       },
       placeObject: (pointWorld: Vec3) => this.view.placeObject(pointWorld),
+      xr: null,
+      startHeadingCalibration: () => this.mode?.startHeadingCalibration?.(),
       stats: () => {
         const info = this.view.renderer.info;
         return { geometries: info.memory.geometries, textures: info.memory.textures, programs: info.programs?.length ?? 0 };

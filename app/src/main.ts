@@ -18,7 +18,7 @@ import { PlaybackMode } from './playbackMode.js';
 import type { PlaybackPace } from './playbackClock.js';
 import { droppedFiles, pickedFilesOf, recordingFromFiles, recordingFromUrl, RecordingLoadError, type RecordingSource } from './recordingSource.js';
 import { OBJECT_KINDS, loadGltf, type ObjectKind } from './sceneObject.js';
-import { startXrIfAvailable, xrSupported } from './xrMode.js';
+import { XrMode, xrSupported } from './xrMode.js';
 
 /** The bundled sample, relative to this page (app/index.html). */
 export const SAMPLE_RECORDING_URL = '../examples/sample-recording/';
@@ -63,6 +63,17 @@ async function startCamera(app: LumbraApp): Promise<void> {
     app.setMode(() => mode);
   } catch (error) {
     showMessage(`Camera mode could not start: ${describe(error)}`);
+  }
+}
+
+async function startXr(app: LumbraApp): Promise<void> {
+  try {
+    // When the session ends by itself (the phone's back gesture), the sample plays again.
+    const mode = await XrMode.start(app, params, () => void playRecording(app, () => recordingFromUrl(SAMPLE_RECORDING_URL)));
+    hideMessage();
+    app.setMode(() => mode);
+  } catch (error) {
+    showMessage(`AR could not start: ${describe(error)}`);
   }
 }
 
@@ -117,7 +128,8 @@ function wireControls(app: LumbraApp): void {
   void xrSupported().then((ok) => {
     xr.hidden = !ok;
   });
-  xr.addEventListener('click', () => void startXrIfAvailable(app).catch((error: unknown) => showMessage(`AR could not start: ${describe(error)}`)));
+  xr.addEventListener('click', () => void startXr(app));
+  byId('calibrate-heading').addEventListener('click', () => app.api.startHeadingCalibration());
   window.addEventListener('resize', () => app.refit());
 }
 

@@ -1,17 +1,68 @@
 /**
- * WebXR `immersive-ar` (Chrome on Android). Not built yet: the app detects support (so the AR
- * button appears where a session could start) and says plainly that AR is not available in this
- * version; phones use camera mode meanwhile. See docs/app.md, "Not done yet".
+ * WebXR `immersive-ar` (Chrome on Android): the phone's own tracking gives every frame's pose, so
+ * the patches are discs in the world, on the ground the hit test finds, kept by anchors.
+ *
+ * - Hit test: a viewer-space source (the screen's centre ray) finds the ground; the reticle shows
+ *   where. A tap (the session's `select`) is the input's ray (a screen tap's passes through the
+ *   finger) meeting that ground; taps on the DOM overlay's controls are not taps (`beforexrselect`).
+ * - Anchors: each tapped point is anchored, by `XRHitTestResult.createAnchor` when the tap is the
+ *   reticle's ray, else by `XRFrame.createAnchor` at the tapped pose, else (no anchors) kept fixed;
+ *   every frame the patches (`PatchSampler.setWorldPatchOffset`) and the object follow their anchors.
+ * - Camera access: the view's camera image (a texture valid only in this frame) is what lumbra
+ *   measures, with the view's pose and projection as the frame's camera (xrCameraFrame.ts), and it
+ *   is drawn behind the scene so the shadow catcher can darken it (Eq. 15). Without it the page
+ *   gets no pixels: the status says so, the object is lit by the browser's light estimate (or the
+ *   last estimate), and the passthrough shows through a transparent background.
+ * - Lighting estimation: the browser's estimate is shown beside lumbra's (xrLightEstimate.ts).
+ * - Heading: the session's space has no north. The compass plus the WMM declination set the world
+ *   yaw over the first seconds; the shadow-tip calibration (two taps) replaces it exactly.
  */
-import type { AppContext } from './appMode.js';
+import { Matrix3 } from 'three';
+import {
+  magneticDeclination,
+  solarPosition,
+  sunDirectionWorld,
+  trueHeadingDeg,
+  watchHeading,
+  type HeadingReading,
+  type PatchLabel,
+  type PatchShape,
+  type RecordingFrame,
+  type SolarPosition,
+  type Vec3,
+} from '../../src/index.js';
+import type { WorldSamplerPatch } from '../../src/gpu/index.js';
+import type { AppContext, AppMode } from './appMode.js';
+import { fixedTimeFromParams, placeFromParams } from './cameraMode.js';
+import { HeadingCalibration } from './headingCalibration.js';
+import { TapSequence } from './tapSequence.js';
+import { XrAnchoredPoint } from './xrAnchoredPoint.js';
+import { XrCameraFrame } from './xrCameraFrame.js';
+import { XrLightReader } from './xrLightEstimate.js';
+import { XrReticle } from './xrReticle.js';
+import { createXrState, NO_CAMERA_PIXELS_REASON, type LumbraXrState, type PlacedPoint } from './xrState.js';
+import { xrStatusText } from './xrStatusText.js';
+import { featureEnabled } from './xrTypes.js';
+import { XrTaps } from './xrTaps.js';
 
-interface XrSystemLike {
-  isSessionSupported(mode: string): Promise<boolean>;
+/** Tapped patches' radius, metres (the bundled sample's are 0.18–0.2 m). */
+export const XR_PATCH_RADIUS_M = 0.15;
+/** The compass sets the yaw from the readings of this long after the first (then it is kept). */
+export const COMPASS_SETTLE_MS = 2000;
+const SUN_REFRESH_MS = 1000;
+const DEG = Math.PI / 180;
+
+interface XrParts {
+  session: XRSession;
+  hitTestSource: XRHitTestSource;
+  light: XrLightReader | null;
+  location: { latitudeDeg: number; longitudeDeg: number };
+  fixedTimeMs: number | null;
 }
 
 /** True where the browser could start an `immersive-ar` session. */
 export async function xrSupported(): Promise<boolean> {
-  const xr = (navigator as Navigator & { xr?: XrSystemLike }).xr;
+  const xr = navigator.xr;
   if (!xr) return false;
   try {
     return await xr.isSessionSupported('immersive-ar');
@@ -20,6 +71,355 @@ export async function xrSupported(): Promise<boolean> {
   }
 }
 
-export async function startXrIfAvailable(_app: AppContext): Promise<void> {
-  throw new Error('the WebXR immersive-ar mode is not in this version of the app; use Camera mode');
+export class XrMode implements AppMode {
+  readonly kind = 'xr' as const;
+  readonly state: LumbraXrState = createXrState();
+  private readonly reticle = new XrReticle();
+  private readonly taps: XrTaps;
+  private readonly sequence = new TapSequence();
+  private readonly calibration = new HeadingCalibration();
+  private readonly cameraFrame = new XrCameraFrame();
+  private readonly patchPoints: XrAnchoredPoint[] = [];
+  private patches: WorldSamplerPatch[] = [];
+  private objectPoint: XrAnchoredPoint | null = null;
+  private readonly sun: Vec3 = [0, 1, 0];
+  private position: SolarPosition | undefined;
+  private lastSunMs = -Infinity;
+  private frameNumber = 0;
+  private readonly startMs = performance.now();
+  private cameraShown = false;
+  private ended = false;
+  private readonly groundPoint: Vec3 = [0, 0, 0];
+  private readonly groundNormal: Vec3 = [0, 1, 0];
+  private hit: XRHitTestResult | null = null;
+  /** The viewer's forward axis this frame, world (for telling taps at the reticle). */
+  private readonly viewerForward: Vec3 = [0, 0, -1];
+  /** Horizontal world azimuths (degrees) of the camera's forward axis and its screen-top axis. */
+  private forwardAzimuthDeg = Number.NaN;
+  private topAzimuthDeg = Number.NaN;
+  private compassSin = 0;
+  private compassCos = 0;
+  private compassFirstMs = Number.NaN;
+  private readonly stopHeading: () => void;
+  private readonly savedClearAlpha: number;
+  private readonly overlayControls: HTMLElement[];
+  private readonly onBeforeSelect = (event: Event): void => event.preventDefault();
+  private readonly onEnd = (): void => {
+    this.ended = true;
+    this.state.status = 'ended';
+    this.state.reason = 'the AR session ended';
+    this.onEnded();
+  };
+
+  private constructor(private readonly app: AppContext, private readonly parts: XrParts, private readonly onEnded: () => void) {
+    const { session } = parts;
+    const { view } = app;
+    const state = this.state;
+    state.features.cameraAccess = featureEnabled(session, 'camera-access');
+    state.features.anchors = featureEnabled(session, 'anchors');
+    state.features.lightEstimation = parts.light !== null;
+    state.features.domOverlay = session.domOverlayState ? true : featureEnabled(session, 'dom-overlay');
+    state.referenceSpace = featureEnabled(session, 'local-floor') ? 'local-floor' : 'local';
+    state.lightEstimate = parts.light?.estimate ?? null;
+    app.api.xr = state;
+    app.estimator.setPatches([]);
+    view.setPatchOutlines([]);
+    view.scene.add(this.reticle);
+    // Until camera pixels arrive: the passthrough behind a transparent canvas, no catcher.
+    this.savedClearAlpha = app.renderer.getClearAlpha();
+    app.renderer.setClearAlpha(0);
+    view.background.visible = false;
+    view.catcher.visible = false;
+    this.taps = new XrTaps(session, () => app.renderer.xr.getReferenceSpace());
+    session.addEventListener('end', this.onEnd);
+    this.overlayControls = ['controls', 'hud', 'message'].map((id) => document.getElementById(id)).filter((e): e is HTMLElement => e !== null);
+    for (const e of this.overlayControls) e.addEventListener('beforexrselect', this.onBeforeSelect);
+    const declination = magneticDeclination({ ...parts.location, timeMs: this.nowUtcMs() }).declinationDeg;
+    this.stopHeading = watchHeading(window, (reading) => this.onHeading(reading, declination));
+    app.hud.setHint(this.sequence.hint);
+    document.body.classList.add('xr');
+  }
+
+  /** Asks for the session (call from the AR button's click: browsers want a user gesture). */
+  static async start(app: AppContext, params: URLSearchParams, onEnded: () => void): Promise<XrMode> {
+    const xr = navigator.xr;
+    if (!xr) throw new Error('this browser has no WebXR (navigator.xr); use Camera mode');
+    if (!(await xrSupported())) throw new Error('this browser or device cannot start an immersive-ar session; use Camera mode');
+    const session = await xr.requestSession('immersive-ar', {
+      requiredFeatures: ['hit-test'],
+      optionalFeatures: ['anchors', 'camera-access', 'dom-overlay', 'light-estimation', 'local-floor'],
+      domOverlay: { root: document.body },
+    });
+    const renderer = app.renderer;
+    try {
+      renderer.xr.enabled = true;
+      renderer.xr.setReferenceSpaceType(featureEnabled(session, 'local-floor') ? 'local-floor' : 'local');
+      await renderer.xr.setSession(session);
+      const viewer = await session.requestReferenceSpace('viewer');
+      const hitTestSource = await session.requestHitTestSource?.({ space: viewer });
+      if (!hitTestSource) throw new Error('the session has no hit test, which AR mode needs to find the ground');
+      const light = featureEnabled(session, 'light-estimation') === false ? null : (await XrLightReader.open(session)).reader;
+      const location = await placeFromParams(params);
+      return new XrMode(app, { session, hitTestSource, light, location, fixedTimeMs: fixedTimeFromParams(params) }, onEnded);
+    } catch (error) {
+      await session.end().catch(() => undefined);
+      renderer.xr.enabled = false;
+      throw error;
+    }
+  }
+
+  private nowUtcMs(): number {
+    return this.parts.fixedTimeMs ?? Date.now();
+  }
+
+  frame(nowMs: number, xrFrame?: XRFrame): void {
+    if (!xrFrame || this.ended) return;
+    const referenceSpace = this.app.renderer.xr.getReferenceSpace();
+    if (!referenceSpace) return;
+    this.updateSun(nowMs);
+    this.readHit(xrFrame, referenceSpace);
+    this.taps.drain((ray) => this.place(ray, xrFrame, referenceSpace));
+    this.followAnchors(xrFrame, referenceSpace);
+    this.parts.light?.read(xrFrame, referenceSpace);
+    const view = xrFrame.getViewerPose(referenceSpace)?.views[0];
+    if (!view) return;
+    this.readAzimuths(view.transform.matrix);
+    if (this.cameraFrame.read(this.app.renderer, view, this.nowUtcMs())) this.measure();
+    else this.withoutPixels();
+    this.showStatus();
+  }
+
+  private updateSun(nowMs: number): void {
+    if (nowMs - this.lastSunMs < SUN_REFRESH_MS) return;
+    this.lastSunMs = nowMs;
+    this.position = solarPosition({ timeMs: this.nowUtcMs(), ...this.parts.location }, this.position);
+    sunDirectionWorld(this.position.apparentZenithDeg, this.position.azimuthDeg, { worldYawDeg: this.state.worldYawDeg }, this.sun);
+    this.app.view.rig.setSunDirectionWorld(this.sun[0], this.sun[1], this.sun[2]);
+  }
+
+  private readHit(xrFrame: XRFrame, referenceSpace: XRReferenceSpace): void {
+    let results: readonly XRHitTestResult[] = [];
+    try {
+      results = xrFrame.getHitTestResults(this.parts.hitTestSource);
+    } catch {
+      // A source made during this frame has no results until the next.
+    }
+    const hit = results[0] ?? null;
+    const pose = hit?.getPose(referenceSpace) ?? null;
+    this.hit = pose ? hit : null;
+    this.state.groundFound = pose !== null;
+    this.reticle.setPose(pose ? pose.transform.matrix : null);
+    if (!pose) return;
+    const m = pose.transform.matrix;
+    this.groundPoint[0] = this.state.reticleWorld[0] = m[12]!;
+    this.groundPoint[1] = this.state.reticleWorld[1] = m[13]!;
+    this.groundPoint[2] = this.state.reticleWorld[2] = m[14]!;
+    // The hit pose's y axis is the surface's normal (WebXR Hit Test, "hit test result").
+    this.groundNormal[0] = m[4]!;
+    this.groundNormal[1] = m[5]!;
+    this.groundNormal[2] = m[6]!;
+  }
+
+  /** A tap: where its ray meets the ground, anchored, given the role the sequence says. */
+  private place(ray: XRRigidTransform | null, xrFrame: XRFrame, referenceSpace: XRReferenceSpace): void {
+    if (!this.state.groundFound) return; // no ground yet: the hint says to look for it
+    const point = this.taps.groundPoint(ray, this.groundPoint, this.groundNormal);
+    if (!point) return;
+    const anchor = this.taps.anchor(ray, point, this.groundNormal, this.hit, xrFrame, referenceSpace, this.viewerForward);
+    const role = this.sequence.take();
+    if (role === 'foot' || role === 'tip') {
+      anchor?.then((a) => a.delete(), () => undefined);
+      this.calibrate(role, point);
+    } else if (role === 'object' || role === 'move-object') {
+      this.objectPoint?.dispose();
+      this.objectPoint = new XrAnchoredPoint(point, anchor);
+      this.app.view.setGroundPlane({ point, normal: [...this.groundNormal] });
+      this.app.view.placeObject(point);
+      this.publishPlaced();
+    } else {
+      this.addPatch(role, point, anchor);
+    }
+    this.app.hud.setHint(this.sequence.hint);
+  }
+
+  private addPatch(label: PatchLabel, point: Vec3, anchor: Promise<XRAnchor> | null): void {
+    // Taps alternate lit, shadow: patches 0 and 1 are pair 1, 2 and 3 pair 2.
+    const pair = `pair-${(this.patches.length >> 1) + 1}`;
+    const shape: PatchShape = { type: 'disc', center: point, normal: [...this.groundNormal], radius_m: XR_PATCH_RADIUS_M };
+    this.patches = [...this.patches, { id: `${label}-${(this.patches.length >> 1) + 1}`, label, pair, shape }];
+    this.patchPoints.push(new XrAnchoredPoint(point, anchor));
+    this.app.estimator.setPatches(this.patches);
+    this.app.view.setPatchOutlines(this.patches);
+    this.publishPlaced();
+  }
+
+  private publishPlaced(): void {
+    const placed: PlacedPoint[] = this.patches.map((p, i) => ({ role: p.label, id: p.id, positionWorld: this.patchPoints[i]!.positionWorld, anchor: this.patchPoints[i]!.state }));
+    if (this.objectPoint) placed.push({ role: 'object', id: 'object', positionWorld: this.objectPoint.positionWorld, anchor: this.objectPoint.state });
+    this.state.placed = placed;
+  }
+
+  private followAnchors(xrFrame: XRFrame, referenceSpace: XRReferenceSpace): void {
+    const { estimator, view } = this.app;
+    for (let i = 0; i < this.patchPoints.length; i++) {
+      const point = this.patchPoints[i]!;
+      if (point.update(xrFrame, referenceSpace)) {
+        estimator.sampler.setWorldPatchOffset(i, point.offsetWorld);
+        view.setPatchOutlineOffset(i, point.offsetWorld);
+      }
+      this.state.placed[i]!.anchor = point.state;
+    }
+    const object = this.objectPoint;
+    if (object) {
+      if (object.update(xrFrame, referenceSpace)) view.placeObject(object.positionWorld);
+      this.state.placed[this.patchPoints.length]!.anchor = object.state;
+    }
+  }
+
+  private measure(): void {
+    const { view, estimator, api } = this.app;
+    if (!this.cameraShown && this.cameraFrame.texture) {
+      // Camera pixels: drawn behind the scene (opaque) and read by the catcher, from the first on.
+      view.background.texture = this.cameraFrame.texture;
+      view.background.decode = 'shader'; // raw sRGB bytes, not an sRGB texture
+      view.background.videoUniforms.lumbraVideoUvTransform.value.identity(); // rows bottom-up, as the screen's
+      view.background.visible = true;
+      view.catcher.visible = true;
+      this.cameraShown = true;
+    }
+    estimator.submitFrame(this.cameraFrame.frame, this.sun, this.frameNumber);
+    api.frame = this.frameNumber++;
+    this.state.cameraFrames = this.frameNumber;
+  }
+
+  private withoutPixels(): void {
+    const light = this.parts.light?.estimate;
+    if (light?.hasEstimate) {
+      // The browser's light, in its own units: the only light there is without pixels.
+      this.app.view.rig.setDaylight({ sunIrradiance: light.primaryIntensity, skyIrradiance: light.ambientIrradianceUp, hasEstimate: true });
+    }
+  }
+
+  private showStatus(): void {
+    const state = this.state;
+    const noPixels = this.frameNumber === 0 && state.features.cameraAccess !== true;
+    if (noPixels) {
+      state.status = 'no-camera-pixels';
+      state.reason = NO_CAMERA_PIXELS_REASON;
+    } else if (!state.groundFound && this.patches.length === 0) {
+      state.status = 'looking-for-ground';
+      state.reason = 'move the phone slowly over the ground until the ring appears';
+    } else if (this.app.estimator.pairCount === 0) {
+      state.status = 'placing';
+      state.reason = this.sequence.hint;
+    } else {
+      state.status = 'measuring';
+      state.reason = 'lumbra measures the camera image';
+    }
+  }
+
+  /** Horizontal azimuths in the world of the view's forward (−z) and top (+y) axes, for the compass. */
+  private readAzimuths(m: Float32Array): void {
+    const fx = -m[8]!, fz = -m[10]!;
+    this.viewerForward[0] = fx;
+    this.viewerForward[1] = -m[9]!;
+    this.viewerForward[2] = fz;
+    this.forwardAzimuthDeg = Math.hypot(fx, fz) > 0.1 ? Math.atan2(fx, -fz) / DEG : Number.NaN;
+    this.topAzimuthDeg = Math.hypot(m[4]!, m[6]!) > 0.1 ? Math.atan2(m[4]!, -m[6]!) / DEG : Number.NaN;
+  }
+
+  private onHeading(reading: HeadingReading, declinationDeg: number): void {
+    const state = this.state;
+    if (state.headingSource === 'shadow-tip' || reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
+    const worldAzimuthDeg = reading.axis === 'screen-top' ? this.topAzimuthDeg : this.forwardAzimuthDeg;
+    if (!Number.isFinite(worldAzimuthDeg)) return;
+    const now = performance.now();
+    if (Number.isNaN(this.compassFirstMs)) this.compassFirstMs = now;
+    if (now - this.compassFirstMs > COMPASS_SETTLE_MS) return;
+    // World azimuth = true azimuth + ψ (src/solar/shadowHeading.ts); a circular mean of the readings.
+    const yaw = (worldAzimuthDeg - trueHeadingDeg(reading.magneticHeadingDeg, declinationDeg)) * DEG;
+    this.compassSin += Math.sin(yaw);
+    this.compassCos += Math.cos(yaw);
+    this.setYaw(Math.atan2(this.compassSin, this.compassCos) / DEG, 'compass', `compass (${reading.source}) plus the WMM declination ${declinationDeg.toFixed(1)}°`);
+  }
+
+  private calibrate(role: 'foot' | 'tip', point: Vec3): void {
+    if (role === 'foot') {
+      this.calibration.setFoot(point);
+      return;
+    }
+    this.position = solarPosition({ timeMs: this.nowUtcMs(), ...this.parts.location }, this.position);
+    const result = this.calibration.finish(point, this.position);
+    if (result.status === 'ok') this.setYaw(result.worldYawDeg, 'shadow-tip', `shadow tip: ${result.reason}`);
+    else this.state.headingReason = `heading calibration failed (${result.status}): ${result.reason}; the heading is unchanged`;
+  }
+
+  private setYaw(yawDeg: number, source: 'compass' | 'shadow-tip', reason: string): void {
+    const state = this.state;
+    state.worldYawDeg = ((yawDeg % 360) + 360) % 360;
+    state.headingSource = source;
+    state.headingReason = reason;
+    this.lastSunMs = -Infinity; // the sun moves with the yaw
+  }
+
+  startHeadingCalibration(): void {
+    this.sequence.startCalibration();
+    this.app.hud.setHint(this.sequence.hint);
+  }
+
+  frameTimeS(): number {
+    return (performance.now() - this.startMs) / 1000;
+  }
+
+  truthFrame(): RecordingFrame | null {
+    return null;
+  }
+
+  /** Called at the HUD's rate: the frame label, and XR's own lines beside it. */
+  frameLabel(): string {
+    const s = this.state;
+    this.app.hud.setXrStatus(xrStatusText(s, this.sun, this.parts.light !== null));
+    return `AR · ${s.cameraFrames} camera frames`;
+  }
+
+  tap(): void {
+    // In a session, taps arrive as the session's select events (xrTaps.ts).
+  }
+
+  play(): void {}
+
+  pause(): void {}
+
+  seek(): void {}
+
+  dispose(): void {
+    const { app } = this;
+    const { view } = app;
+    this.stopHeading();
+    for (const e of this.overlayControls) e.removeEventListener('beforexrselect', this.onBeforeSelect);
+    this.parts.session.removeEventListener('end', this.onEnd);
+    this.taps.dispose();
+    this.parts.hitTestSource.cancel();
+    for (const point of [...this.patchPoints, ...(this.objectPoint ? [this.objectPoint] : [])]) point.dispose();
+    this.reticle.dispose();
+    app.estimator.setPatches([]);
+    view.setPatchOutlines([]);
+    view.background.texture = view.frameTexture;
+    view.background.decode = 'texture';
+    view.background.videoUniforms.lumbraVideoUvTransform.value.copy(FRAME_UV_TRANSFORM);
+    view.background.visible = true;
+    view.catcher.visible = true;
+    app.renderer.setClearAlpha(this.savedClearAlpha);
+    app.hud.setXrStatus('');
+    document.body.classList.remove('xr');
+    this.state.status = 'ended';
+    app.api.xr = null;
+    if (!this.ended) void this.parts.session.end().catch(() => undefined);
+    // three.js ends its side on the session's 'end'; the renderer draws to the canvas again after.
+    app.renderer.xr.enabled = false;
+  }
 }
+
+/** The recorded frames' uv transform (augmentedView.ts): screen v ↦ 1 − v. */
+const FRAME_UV_TRANSFORM = new Matrix3().set(1, 0, 0, 0, -1, 1, 0, 0, 1);
+

@@ -1,0 +1,85 @@
+/**
+ * Node side of the WebXR emulation (emulator.ts): bundles it once per test file into one classic
+ * script (Vite's library build, IIFE), and opens the app with it injected before any of the app's
+ * own scripts (`addInitScript`), so the app finds an `immersive-ar`-capable `navigator.xr` exactly
+ * as it would on a phone. The app itself is served unchanged by the shared harness.
+ */
+import { mkdtempSync, rmSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { BrowserContext, Page } from 'playwright-core';
+import { build } from 'vite';
+import type { BrowserHarness } from '../../browser/harness.js';
+import { REPO_ROOT } from '../../browser/harness.js';
+import type { XrEmulationOptions } from './emulator.js';
+
+/** Bundles the emulator; returns the script's path and a cleanup. */
+export async function bundleEmulator(): Promise<{ path: string; remove: () => void }> {
+  const dir = mkdtempSync(join(tmpdir(), 'lumbra-xr-emulator-'));
+  await build({
+    configFile: false,
+    root: REPO_ROOT,
+    logLevel: 'error',
+    plugins: [
+      {
+        // @iwer/sem's bundled room captures (4.6 MB, imported lazily by name): unused, the test
+        // loads its own ground plane.
+        name: 'lumbra-no-sem-captures',
+        resolveId: (id: string) => (id.includes('/captures/') && id.endsWith('.json') ? '\0lumbra-empty-capture' : null),
+        load: (id: string) => (id === '\0lumbra-empty-capture' ? 'export default { spatialEntities: [] };' : null),
+      },
+    ],
+    build: {
+      outDir: dir,
+      emptyOutDir: true,
+      minify: false,
+      sourcemap: false,
+      lib: { entry: join(REPO_ROOT, 'test/app/xr/emulator.ts'), formats: ['iife'], name: 'lumbraXrEmulator', fileName: () => 'emulator.js' },
+    },
+  });
+  return { path: join(dir, 'emulator.js'), remove: () => rmSync(dir, { recursive: true, force: true }) };
+}
+
+/** A fresh context and page with the emulator installed, at `path` (the app's URL). */
+export async function openEmulatedApp(harness: BrowserHarness, emulatorPath: string, options: XrEmulationOptions, path: string, viewport: { width: number; height: number }): Promise<{ context: BrowserContext; page: Page; errors: string[] }> {
+  const context = await harness.browser.newContext({ viewport, deviceScaleFactor: 1 });
+  await context.addInitScript({ content: `window.__xrEmulationOptions = ${JSON.stringify(options)};` });
+  await context.addInitScript({ path: emulatorPath });
+  const page = await context.newPage();
+  const errors: string[] = [];
+  page.on('pageerror', (error) => errors.push(error.message));
+  await page.goto(harness.baseUrl + path);
+  await page.waitForFunction(() => (window as unknown as { __xrEmulation?: { ready: boolean } }).__xrEmulation?.ready === true, undefined, { timeout: 60_000 });
+  return { context, page, errors };
+}
+
+interface EmulationApi {
+  tapAt(point: [number, number, number]): Promise<void>;
+  play(): void;
+  cameraLog: number[];
+  driver: { index: number; frames: unknown[] };
+  device: { activeSession?: { end(): Promise<void> } };
+}
+
+/** A tap on the ground at `pointWorld` (the ray from the camera through it, as a screen tap's). */
+export async function tapAt(page: Page, pointWorld: readonly number[]): Promise<void> {
+  await page.evaluate((p) => (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation.tapAt(p as [number, number, number]), [...pointWorld]);
+}
+
+export async function playRecording(page: Page): Promise<void> {
+  await page.evaluate(() => (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation.play());
+}
+
+/** The recording frame shown now and the recording frames of the camera images handed to the app. */
+export async function emulationProgress(page: Page): Promise<{ index: number; frameCount: number; cameraLog: number[]; appCameraFrames: number }> {
+  return page.evaluate(() => {
+    const e = (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation;
+    const xr = (window as unknown as { lumbra?: { xr: { cameraFrames: number } | null } }).lumbra?.xr;
+    return { index: e.driver.index, frameCount: e.driver.frames.length, cameraLog: [...e.cameraLog], appCameraFrames: xr?.cameraFrames ?? -1 };
+  });
+}
+
+/** Ends the session the way the phone's back gesture does (the session's own `end`). */
+export async function endSession(page: Page): Promise<void> {
+  await page.evaluate(() => (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation.device.activeSession?.end());
+}

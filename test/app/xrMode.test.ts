@@ -209,8 +209,9 @@ describe('AR mode under WebXR emulation', () => {
         continue;
       }
       clear++;
-      const vl = gt.sky_visibility!['paving-lit']!;
-      const vs = gt.sky_visibility!['paving-shadow']!;
+      const visibility = gt['sky_visibility'] as Record<string, number>;
+      const vl = visibility['paving-lit']!;
+      const vs = visibility['paving-shadow']!;
       const cos = f.sun_direction_world![1]! / Math.hypot(...f.sun_direction_world!);
       for (let c = 0; c < 3; c++) {
         const sky = gt.sky_irradiance![c]!;

@@ -106,7 +106,8 @@ describe('camera mode (fake camera, y4m clip)', () => {
     const sun = (await readEstimate(page)).sunDirectionWorld;
     const azimuthDeg = ((Math.atan2(sun[0], -sun[2]) * 180) / Math.PI + 360) % 360;
     console.log(`camera mode: sun's world azimuth after the shadow calibration ${azimuthDeg.toFixed(2)}° (shadow towards 90°)`);
-    // Clicks may land up to half a CSS pixel off (~2.7 canvas px per 1 px here) on a ~36 px shadow: ≤ 1.5° (measured 0.00°).
+    // A click may land half a CSS pixel (0.19 canvas px here) off, on a 36 px shadow: ~0.3° at each
+    // end; 1.5° leaves room (measured 0.00°).
     expect(Math.abs(azimuthDeg - 270)).toBeLessThan(1.5);
     await context.close();
   }, 180_000);

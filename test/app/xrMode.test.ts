@@ -28,7 +28,8 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { magneticDeclination, parseRecordingJson, type RecordingManifest } from '../../src/index.js';
 import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
-import { animationFrames, appPath, collectEstimates, collectedEstimates, waitForApi } from './appHarness.js';
+import jpeg from 'jpeg-js';
+import { animationFrames, appPath, canvasPixels, collectEstimates, collectedEstimates, waitForApi } from './appHarness.js';
 import type { LumbraXrState } from '../../app/src/xrState.js';
 import { bundleEmulator, emulationProgress, endSession, openEmulatedApp, playRecording, tapAt } from './xr/xrHarness.js';
 
@@ -182,6 +183,21 @@ describe('AR mode under WebXR emulation', () => {
 
     await placeAll(page);
     expectPlaced(await xrState(page));
+    // What the person sees: the camera image behind the scene, upright and in its own colours
+    // (raw sRGB bytes decoded in the shader, encoded once on output), but where the object, its
+    // shadow, the outlines and the ring are: most pixels within 3 codes of the frame's JPEG
+    // (jpeg-js here, Chromium's decoder there: they differ by a code or two).
+    await animationFrames(page, 8);
+    const shown = await canvasPixels(page);
+    const jpegFrame = jpeg.decode(readFileSync(join(SAMPLE, frame0.image!)), { useTArray: true });
+    expect([shown.width, shown.height]).toEqual([jpegFrame.width, jpegFrame.height]);
+    let close = 0;
+    for (let i = 0; i < shown.data.length; i += 4) {
+      if ([0, 1, 2].every((c) => Math.abs(shown.data[i + c]! - jpegFrame.data[i + c]!) <= 3)) close++;
+    }
+    const closeShare = close / (shown.width * shown.height);
+    console.log(`AR (emulated): ${(100 * closeShare).toFixed(1)} % of the canvas within 3 codes of the camera frame`);
+    expect(closeShare).toBeGreaterThan(0.8);
     await collectEstimates(page);
     await playRecording(page);
     await waitForApi(page, 'window.__xrEmulation.driver.index === window.__xrEmulation.driver.frames.length - 1', 240_000);

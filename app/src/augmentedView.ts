@@ -84,6 +84,25 @@ export class AugmentedView {
     this.frameTexture.needsUpdate = true;
   }
 
+  /**
+   * What is behind the scene. 'frames': the frame texture (recorded frames, the camera mode's
+   * video: rows top-down, sRGB-marked). A texture: a raw WebXR camera image (sRGB bytes decoded in
+   * the shader, rows bottom-up as the screen's). 'passthrough': nothing (WebXR without camera
+   * pixels: the platform's camera view shows through a transparent canvas; no catcher, which would
+   * need the pixels).
+   */
+  setBackdrop(backdrop: 'frames' | 'passthrough' | Texture): void {
+    const background = this.background;
+    const camera = backdrop instanceof Texture;
+    background.texture = camera ? backdrop : this.frameTexture;
+    background.decode = camera ? 'shader' : 'texture';
+    if (camera) background.videoUniforms.lumbraVideoUvTransform.value.identity();
+    else background.videoUniforms.lumbraVideoUvTransform.value.set(1, 0, 0, 0, -1, 1, 0, 0, 1);
+    background.visible = backdrop !== 'passthrough';
+    this.catcher.visible = backdrop !== 'passthrough';
+    this.renderer.setClearAlpha(backdrop === 'passthrough' ? 0 : 1);
+  }
+
   /** The real ground: the catcher lies on it, and placements land on it. */
   setGroundPlane(plane: GroundPlane): void {
     this.groundPoint.fromArray(plane.point);

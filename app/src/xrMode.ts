@@ -17,14 +17,9 @@
  * - Heading: the session's space has no north. The compass plus the WMM declination set the world
  *   yaw over the first seconds; the shadow-tip calibration (two taps) replaces it exactly.
  */
-import { Matrix3 } from 'three';
 import {
-  magneticDeclination,
   solarPosition,
   sunDirectionWorld,
-  trueHeadingDeg,
-  watchHeading,
-  type HeadingReading,
   type PatchLabel,
   type PatchShape,
   type RecordingFrame,
@@ -34,10 +29,10 @@ import {
 import type { WorldSamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
 import { fixedTimeFromParams, placeFromParams } from './cameraMode.js';
-import { HeadingCalibration } from './headingCalibration.js';
 import { TapSequence } from './tapSequence.js';
 import { XrAnchoredPoint } from './xrAnchoredPoint.js';
 import { XrCameraFrame } from './xrCameraFrame.js';
+import { XrHeading } from './xrHeading.js';
 import { XrLightReader } from './xrLightEstimate.js';
 import { XrReticle } from './xrReticle.js';
 import { createXrState, NO_CAMERA_PIXELS_REASON, type LumbraXrState, type PlacedPoint } from './xrState.js';
@@ -47,10 +42,7 @@ import { XrTaps } from './xrTaps.js';
 
 /** Tapped patches' radius, metres (the bundled sample's are 0.18–0.2 m). */
 export const XR_PATCH_RADIUS_M = 0.15;
-/** The compass sets the yaw from the readings of this long after the first (then it is kept). */
-export const COMPASS_SETTLE_MS = 2000;
 const SUN_REFRESH_MS = 1000;
-const DEG = Math.PI / 180;
 
 interface XrParts {
   session: XRSession;
@@ -77,7 +69,6 @@ export class XrMode implements AppMode {
   private readonly reticle = new XrReticle();
   private readonly taps: XrTaps;
   private readonly sequence = new TapSequence();
-  private readonly calibration = new HeadingCalibration();
   private readonly cameraFrame = new XrCameraFrame();
   private readonly patchPoints: XrAnchoredPoint[] = [];
   private patches: WorldSamplerPatch[] = [];
@@ -94,15 +85,8 @@ export class XrMode implements AppMode {
   private hit: XRHitTestResult | null = null;
   /** The viewer's forward axis this frame, world (for telling taps at the reticle). */
   private readonly viewerForward: Vec3 = [0, 0, -1];
-  /** Horizontal world azimuths (degrees) of the camera's forward axis and its screen-top axis. */
-  private forwardAzimuthDeg = Number.NaN;
-  private topAzimuthDeg = Number.NaN;
-  private compassSin = 0;
-  private compassCos = 0;
-  private compassFirstMs = Number.NaN;
-  private readonly stopHeading: () => void;
-  private readonly savedClearAlpha: number;
   private readonly overlayControls: HTMLElement[];
+  private readonly heading: XrHeading;
   private readonly onBeforeSelect = (event: Event): void => event.preventDefault();
   private readonly onEnd = (): void => {
     this.ended = true;
@@ -125,17 +109,12 @@ export class XrMode implements AppMode {
     app.estimator.setPatches([]);
     view.setPatchOutlines([]);
     view.scene.add(this.reticle);
-    // Until camera pixels arrive: the passthrough behind a transparent canvas, no catcher.
-    this.savedClearAlpha = app.renderer.getClearAlpha();
-    app.renderer.setClearAlpha(0);
-    view.background.visible = false;
-    view.catcher.visible = false;
+    view.setBackdrop('passthrough'); // until camera pixels arrive
     this.taps = new XrTaps(session, () => app.renderer.xr.getReferenceSpace());
     session.addEventListener('end', this.onEnd);
     this.overlayControls = ['controls', 'hud', 'message'].map((id) => document.getElementById(id)).filter((e): e is HTMLElement => e !== null);
     for (const e of this.overlayControls) e.addEventListener('beforexrselect', this.onBeforeSelect);
-    const declination = magneticDeclination({ ...parts.location, timeMs: this.nowUtcMs() }).declinationDeg;
-    this.stopHeading = watchHeading(window, (reading) => this.onHeading(reading, declination));
+    this.heading = new XrHeading(state, parts.location, () => this.nowUtcMs(), () => (this.lastSunMs = -Infinity));
     app.hud.setHint(this.sequence.hint);
     document.body.classList.add('xr');
   }
@@ -178,12 +157,13 @@ export class XrMode implements AppMode {
     if (!referenceSpace) return;
     this.updateSun(nowMs);
     this.readHit(xrFrame, referenceSpace);
-    this.taps.drain((ray) => this.place(ray, xrFrame, referenceSpace));
+    for (let ray = this.taps.next(); ray !== undefined; ray = this.taps.next()) this.place(ray, xrFrame, referenceSpace);
     this.followAnchors(xrFrame, referenceSpace);
     this.parts.light?.read(xrFrame, referenceSpace);
     const view = xrFrame.getViewerPose(referenceSpace)?.views[0];
     if (!view) return;
-    this.readAzimuths(view.transform.matrix);
+    this.readViewerForward(view.transform.matrix);
+    this.heading.readView(view.transform.matrix);
     if (this.cameraFrame.read(this.app.renderer, view, this.nowUtcMs())) this.measure();
     else this.withoutPixels();
     this.showStatus();
@@ -229,7 +209,7 @@ export class XrMode implements AppMode {
     const role = this.sequence.take();
     if (role === 'foot' || role === 'tip') {
       anchor?.then((a) => a.delete(), () => undefined);
-      this.calibrate(role, point);
+      this.heading.calibrationTap(role, point);
     } else if (role === 'object' || role === 'move-object') {
       this.objectPoint?.dispose();
       this.objectPoint = new XrAnchoredPoint(point, anchor);
@@ -280,11 +260,7 @@ export class XrMode implements AppMode {
     const { view, estimator, api } = this.app;
     if (!this.cameraShown && this.cameraFrame.texture) {
       // Camera pixels: drawn behind the scene (opaque) and read by the catcher, from the first on.
-      view.background.texture = this.cameraFrame.texture;
-      view.background.decode = 'shader'; // raw sRGB bytes, not an sRGB texture
-      view.background.videoUniforms.lumbraVideoUvTransform.value.identity(); // rows bottom-up, as the screen's
-      view.background.visible = true;
-      view.catcher.visible = true;
+      view.setBackdrop(this.cameraFrame.texture);
       this.cameraShown = true;
     }
     estimator.submitFrame(this.cameraFrame.frame, this.sun, this.frameNumber);
@@ -318,48 +294,10 @@ export class XrMode implements AppMode {
     }
   }
 
-  /** Horizontal azimuths in the world of the view's forward (−z) and top (+y) axes, for the compass. */
-  private readAzimuths(m: Float32Array): void {
-    const fx = -m[8]!, fz = -m[10]!;
-    this.viewerForward[0] = fx;
+  private readViewerForward(m: Float32Array): void {
+    this.viewerForward[0] = -m[8]!;
     this.viewerForward[1] = -m[9]!;
-    this.viewerForward[2] = fz;
-    this.forwardAzimuthDeg = Math.hypot(fx, fz) > 0.1 ? Math.atan2(fx, -fz) / DEG : Number.NaN;
-    this.topAzimuthDeg = Math.hypot(m[4]!, m[6]!) > 0.1 ? Math.atan2(m[4]!, -m[6]!) / DEG : Number.NaN;
-  }
-
-  private onHeading(reading: HeadingReading, declinationDeg: number): void {
-    const state = this.state;
-    if (state.headingSource === 'shadow-tip' || reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
-    const worldAzimuthDeg = reading.axis === 'screen-top' ? this.topAzimuthDeg : this.forwardAzimuthDeg;
-    if (!Number.isFinite(worldAzimuthDeg)) return;
-    const now = performance.now();
-    if (Number.isNaN(this.compassFirstMs)) this.compassFirstMs = now;
-    if (now - this.compassFirstMs > COMPASS_SETTLE_MS) return;
-    // World azimuth = true azimuth + ψ (src/solar/shadowHeading.ts); a circular mean of the readings.
-    const yaw = (worldAzimuthDeg - trueHeadingDeg(reading.magneticHeadingDeg, declinationDeg)) * DEG;
-    this.compassSin += Math.sin(yaw);
-    this.compassCos += Math.cos(yaw);
-    this.setYaw(Math.atan2(this.compassSin, this.compassCos) / DEG, 'compass', `compass (${reading.source}) plus the WMM declination ${declinationDeg.toFixed(1)}°`);
-  }
-
-  private calibrate(role: 'foot' | 'tip', point: Vec3): void {
-    if (role === 'foot') {
-      this.calibration.setFoot(point);
-      return;
-    }
-    this.position = solarPosition({ timeMs: this.nowUtcMs(), ...this.parts.location }, this.position);
-    const result = this.calibration.finish(point, this.position);
-    if (result.status === 'ok') this.setYaw(result.worldYawDeg, 'shadow-tip', `shadow tip: ${result.reason}`);
-    else this.state.headingReason = `heading calibration failed (${result.status}): ${result.reason}; the heading is unchanged`;
-  }
-
-  private setYaw(yawDeg: number, source: 'compass' | 'shadow-tip', reason: string): void {
-    const state = this.state;
-    state.worldYawDeg = ((yawDeg % 360) + 360) % 360;
-    state.headingSource = source;
-    state.headingReason = reason;
-    this.lastSunMs = -Infinity; // the sun moves with the yaw
+    this.viewerForward[2] = -m[10]!;
   }
 
   startHeadingCalibration(): void {
@@ -395,7 +333,7 @@ export class XrMode implements AppMode {
   dispose(): void {
     const { app } = this;
     const { view } = app;
-    this.stopHeading();
+    this.heading.dispose();
     for (const e of this.overlayControls) e.removeEventListener('beforexrselect', this.onBeforeSelect);
     this.parts.session.removeEventListener('end', this.onEnd);
     this.taps.dispose();
@@ -404,12 +342,7 @@ export class XrMode implements AppMode {
     this.reticle.dispose();
     app.estimator.setPatches([]);
     view.setPatchOutlines([]);
-    view.background.texture = view.frameTexture;
-    view.background.decode = 'texture';
-    view.background.videoUniforms.lumbraVideoUvTransform.value.copy(FRAME_UV_TRANSFORM);
-    view.background.visible = true;
-    view.catcher.visible = true;
-    app.renderer.setClearAlpha(this.savedClearAlpha);
+    view.setBackdrop('frames');
     app.hud.setXrStatus('');
     document.body.classList.remove('xr');
     this.state.status = 'ended';
@@ -419,7 +352,3 @@ export class XrMode implements AppMode {
     app.renderer.xr.enabled = false;
   }
 }
-
-/** The recorded frames' uv transform (augmentedView.ts): screen v ↦ 1 − v. */
-const FRAME_UV_TRANSFORM = new Matrix3().set(1, 0, 0, 0, -1, 1, 0, 0, 1);
-

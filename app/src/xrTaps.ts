@@ -22,9 +22,9 @@ export class XrTaps {
     session.addEventListener('select', this.onSelect);
   }
 
-  /** Hands each tap since the last frame to `place` (null: the tap had no ray: use the reticle). */
-  drain(place: (ray: XRRigidTransform | null) => void): void {
-    while (this.pending.length > 0) place(this.pending.shift()!);
+  /** The oldest tap not yet placed: its ray, null (the tap had no ray: use the reticle), or undefined when none is left. */
+  next(): XRRigidTransform | null | undefined {
+    return this.pending.shift();
   }
 
   /** Where the ray (the −z axis of `ray`) meets the ground plane; the reticle's point for no ray; null if it misses. */

@@ -5,6 +5,7 @@
  * says how far it moved since it was made (`offsetWorld`), which the patches and the object follow.
  */
 import type { Vec3 } from '../../src/index.js';
+import type { AnchoredBy } from './xrTaps.js';
 
 export type AnchorState = 'pending' | 'anchored' | 'fixed' | 'lost';
 
@@ -21,7 +22,7 @@ export class XrAnchoredPoint {
    * `anchor`: the promise of `XRHitTestResult.createAnchor()` or `XRFrame.createAnchor()`, or null
    * where the browser has no anchors (the point then stays fixed).
    */
-  constructor(readonly tappedWorld: Readonly<Vec3>, anchor: Promise<XRAnchor> | null) {
+  constructor(readonly tappedWorld: Readonly<Vec3>, anchor: Promise<XRAnchor> | null, readonly anchoredBy: AnchoredBy) {
     this.positionWorld = [tappedWorld[0], tappedWorld[1], tappedWorld[2]];
     this.state = anchor ? 'pending' : 'fixed';
     anchor?.then(

@@ -38,7 +38,7 @@ import { XrReticle } from './xrReticle.js';
 import { createXrState, NO_CAMERA_PIXELS_REASON, type LumbraXrState, type PlacedPoint } from './xrState.js';
 import { xrStatusText } from './xrStatusText.js';
 import { featureEnabled } from './xrTypes.js';
-import { XrTaps } from './xrTaps.js';
+import { XrTaps, type AnchoredBy } from './xrTaps.js';
 
 /** Tapped patches' radius, metres (the bundled sample's are 0.18–0.2 m). */
 export const XR_PATCH_RADIUS_M = 0.15;
@@ -208,11 +208,11 @@ export class XrMode implements AppMode {
     const anchor = this.taps.anchor(ray, point, this.groundNormal, this.hit, xrFrame, referenceSpace, this.viewerForward);
     const role = this.sequence.take();
     if (role === 'foot' || role === 'tip') {
-      anchor?.then((a) => a.delete(), () => undefined);
+      anchor.promise?.then((a) => a.delete(), () => undefined);
       this.heading.calibrationTap(role, point);
     } else if (role === 'object' || role === 'move-object') {
       this.objectPoint?.dispose();
-      this.objectPoint = new XrAnchoredPoint(point, anchor);
+      this.objectPoint = new XrAnchoredPoint(point, anchor.promise, anchor.by);
       this.app.view.setGroundPlane({ point, normal: [...this.groundNormal] });
       this.app.view.placeObject(point);
       this.publishPlaced();
@@ -222,20 +222,21 @@ export class XrMode implements AppMode {
     this.app.hud.setHint(this.sequence.hint);
   }
 
-  private addPatch(label: PatchLabel, point: Vec3, anchor: Promise<XRAnchor> | null): void {
+  private addPatch(label: PatchLabel, point: Vec3, anchor: { promise: Promise<XRAnchor> | null; by: AnchoredBy }): void {
     // Taps alternate lit, shadow: patches 0 and 1 are pair 1, 2 and 3 pair 2.
     const pair = `pair-${(this.patches.length >> 1) + 1}`;
     const shape: PatchShape = { type: 'disc', center: point, normal: [...this.groundNormal], radius_m: XR_PATCH_RADIUS_M };
     this.patches = [...this.patches, { id: `${label}-${(this.patches.length >> 1) + 1}`, label, pair, shape }];
-    this.patchPoints.push(new XrAnchoredPoint(point, anchor));
+    this.patchPoints.push(new XrAnchoredPoint(point, anchor.promise, anchor.by));
     this.app.estimator.setPatches(this.patches);
     this.app.view.setPatchOutlines(this.patches);
     this.publishPlaced();
   }
 
   private publishPlaced(): void {
-    const placed: PlacedPoint[] = this.patches.map((p, i) => ({ role: p.label, id: p.id, positionWorld: this.patchPoints[i]!.positionWorld, anchor: this.patchPoints[i]!.state }));
-    if (this.objectPoint) placed.push({ role: 'object', id: 'object', positionWorld: this.objectPoint.positionWorld, anchor: this.objectPoint.state });
+    const entry = (role: PlacedPoint['role'], id: string, point: XrAnchoredPoint): PlacedPoint => ({ role, id, positionWorld: point.positionWorld, anchor: point.state, anchoredBy: point.anchoredBy });
+    const placed = this.patches.map((p, i) => entry(p.label, p.id, this.patchPoints[i]!));
+    if (this.objectPoint) placed.push(entry('object', 'object', this.objectPoint));
     this.state.placed = placed;
   }
 

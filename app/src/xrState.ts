@@ -6,6 +6,7 @@
 import type { Vec3 } from '../../src/index.js';
 import type { TapRole } from './tapSequence.js';
 import type { AnchorState } from './xrAnchoredPoint.js';
+import type { AnchoredBy } from './xrTaps.js';
 import type { BrowserLightEstimate } from './xrLightEstimate.js';
 
 /**
@@ -26,6 +27,7 @@ export interface PlacedPoint {
   id: string;
   positionWorld: Vec3;
   anchor: AnchorState;
+  anchoredBy: AnchoredBy;
 }
 
 export interface LumbraXrState {

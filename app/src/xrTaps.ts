@@ -7,6 +7,9 @@
  */
 import type { Vec3 } from '../../src/index.js';
 
+/** How a tapped point is anchored: the hit test's result, a pose in the reference space, or not at all. */
+export type AnchoredBy = 'hit-test' | 'pose' | 'none';
+
 /** A tap ray within this angle of the reticle's (the screen centre's) counts as the reticle's, degrees. */
 export const RETICLE_TAP_DEG = 2;
 
@@ -46,14 +49,14 @@ export class XrTaps {
    * within RETICLE_TAP_DEG of the viewer's forward), else `frame.createAnchor` at the point, lying
    * in the ground (y along its normal); null where the browser has neither (the point stays fixed).
    */
-  anchor(ray: XRRigidTransform | null, point: Readonly<Vec3>, groundNormal: Readonly<Vec3>, hit: XRHitTestResult | null, frame: XRFrame, referenceSpace: XRReferenceSpace, viewerForward: Readonly<Vec3>): Promise<XRAnchor> | null {
+  anchor(ray: XRRigidTransform | null, point: Readonly<Vec3>, groundNormal: Readonly<Vec3>, hit: XRHitTestResult | null, frame: XRFrame, referenceSpace: XRReferenceSpace, viewerForward: Readonly<Vec3>): { promise: Promise<XRAnchor> | null; by: AnchoredBy } {
     try {
-      if (hit?.createAnchor && (!ray || this.isReticleRay(ray, viewerForward))) return hit.createAnchor();
-      if (!frame.createAnchor) return null;
-      return frame.createAnchor(new XRRigidTransform({ x: point[0], y: point[1], z: point[2] }, upTo(groundNormal)), referenceSpace);
+      if (hit?.createAnchor && (!ray || this.isReticleRay(ray, viewerForward))) return { promise: hit.createAnchor(), by: 'hit-test' };
+      if (frame.createAnchor) return { promise: frame.createAnchor(new XRRigidTransform({ x: point[0], y: point[1], z: point[2] }, upTo(groundNormal)), referenceSpace), by: 'pose' };
     } catch {
-      return null; // e.g. anchors not enabled in this session
+      // e.g. anchors not enabled in this session: the point stays fixed
     }
+    return { promise: null, by: 'none' };
   }
 
   private isReticleRay(ray: XRRigidTransform, forward: Readonly<Vec3>): boolean {

@@ -10,7 +10,9 @@
  *
  * 1. Without camera access: the AR button, a session, the hit test's ground where the camera's
  *    centre ray meets y = 0, taps placing a lit and a shadow patch and the object with anchors
- *    where the test aimed, the "no camera pixels" status, a clean end with the GPU objects freed.
+ *    where the test aimed (the object's at the ring, by the hit test's result; the others at their
+ *    poses), everything following its anchor when the emulated tracker moves them, the "no camera
+ *    pixels" status, a clean end with the GPU objects freed.
  * 2. With camera access: the recording plays through the session; lumbra's estimate against the
  *    ground truth. The app cannot know the patches' sky visibility V (the courtyard's walls hide
  *    ~40 % of the sky; the recording's truth says how much), so it takes V = 1 for both, and by
@@ -31,7 +33,7 @@ import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/
 import jpeg from 'jpeg-js';
 import { animationFrames, appPath, canvasPixels, collectEstimates, collectedEstimates, waitForApi } from './appHarness.js';
 import type { LumbraXrState } from '../../app/src/xrState.js';
-import { bundleEmulator, emulationProgress, endSession, openEmulatedApp, playRecording, tapAt } from './xr/xrHarness.js';
+import { bundleEmulator, emulationProgress, endSession, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xr/xrHarness.js';
 
 const SAMPLE = join(REPO_ROOT, 'examples/sample-recording');
 const CLOUD_START_S = 3.0;
@@ -75,15 +77,16 @@ function centreRayOnGround(): [number, number, number] {
   return [m[12]! - t * m[8]!, 0, m[14]! - t * m[10]!];
 }
 
-async function placeAll(page: Page): Promise<void> {
+/** Taps the lit and the shadow patch, then the object at `objectAt`; waits for the three anchors. */
+async function placeAll(page: Page, objectAt: readonly number[]): Promise<void> {
   await waitForApi(page, 'api.xr?.groundFound === true', 60_000);
-  for (const point of [centre('paving-lit'), centre('paving-shadow'), OBJECT_AT]) await tapAt(page, point);
+  for (const point of [centre('paving-lit'), centre('paving-shadow'), objectAt]) await tapAt(page, point);
   await waitForApi(page, "api.xr.placed.length === 3 && api.xr.placed.every((p) => p.anchor === 'anchored')", 30_000);
 }
 
-function expectPlaced(state: LumbraXrState): void {
+function expectPlaced(state: LumbraXrState, objectAt: readonly number[]): void {
   expect(state.placed.map((p) => p.role)).toEqual(['lit', 'shadow', 'object']);
-  const targets = [centre('paving-lit'), centre('paving-shadow'), OBJECT_AT];
+  const targets = [centre('paving-lit'), centre('paving-shadow'), objectAt];
   state.placed.forEach((p, i) => {
     // The tap's ray met the hit-tested plane y = 0 where the test aimed it.
     for (let c = 0; c < 3; c++) expect(Math.abs(p.positionWorld[c]! - targets[i]![c]!), `${p.id}[${c}]`).toBeLessThan(1e-3);
@@ -116,9 +119,19 @@ describe('AR mode under WebXR emulation', () => {
     expect(start.referenceSpace).toBe('local-floor');
     const expectedReticle = centreRayOnGround();
     for (let c = 0; c < 3; c++) expect(Math.abs(start.reticleWorld[c]! - expectedReticle[c]!)).toBeLessThan(1e-3);
-    await placeAll(page);
+    // The object at the ring: that tap's ray is the hit test's own, so its result makes the anchor.
+    await placeAll(page, start.reticleWorld);
     const placed = await xrState(page);
-    expectPlaced(placed);
+    expectPlaced(placed, start.reticleWorld);
+    expect(placed.placed.map((p) => p.anchoredBy)).toEqual(['pose', 'pose', 'hit-test']);
+    // The tracker corrects its map: everything placed follows its anchor.
+    expect(await shiftAnchors(page, [0.05, 0, -0.02])).toBe(3);
+    await animationFrames(page, 4);
+    const moved = await xrState(page);
+    moved.placed.forEach((p, i) => {
+      const was = placed.placed[i]!.positionWorld;
+      expect(Math.abs(p.positionWorld[0]! - was[0]! - 0.05) + Math.abs(p.positionWorld[2]! - was[2]! + 0.02), p.id).toBeLessThan(1e-6);
+    });
     expect(placed.status).toBe('no-camera-pixels');
     expect(placed.cameraFrames).toBe(0);
     expect(placed.reason).toMatch(/no camera pixels/);
@@ -181,8 +194,8 @@ describe('AR mode under WebXR emulation', () => {
     const yaw = calibrated.worldYawDeg > 180 ? calibrated.worldYawDeg - 360 : calibrated.worldYawDeg;
     expect(Math.abs(yaw - manifest.world_yaw_deg)).toBeLessThan(0.1);
 
-    await placeAll(page);
-    expectPlaced(await xrState(page));
+    await placeAll(page, OBJECT_AT);
+    expectPlaced(await xrState(page), OBJECT_AT);
     // What the person sees: the camera image behind the scene, upright and in its own colours
     // (raw sRGB bytes decoded in the shader, encoded once on output), but where the object, its
     // shadow, the outlines and the ring are: most pixels within 3 codes of the frame's JPEG

@@ -22,7 +22,7 @@
  * `lightEstimation`, `recordingUrl`. The test drives it through `window.__xrEmulation`.
  */
 import { SyntheticEnvironmentModule } from '@iwer/sem';
-import { lookRotation, metaQuest3, P_DEVICE, XRDevice, type XRDeviceConfig } from 'iwer';
+import { lookRotation, metaQuest3, P_ANCHOR, P_DEVICE, P_SESSION, P_SPACE, XRDevice, type XRDeviceConfig } from 'iwer';
 import { installCameraAccess, type CameraAccessLog } from './emulatedCameraAccess.js';
 import { installLightEstimation, type EmulatedLight } from './emulatedLightEstimation.js';
 import { RecordingDriver } from './recordingDriver.js';
@@ -94,6 +94,17 @@ const api = {
   cameraLog: log.frames,
   play: () => void (driver.playing = true),
   pause: () => void (driver.playing = false),
+  /** Moves every anchor by (dx, dy, dz) metres, as a tracker correcting its map would. */
+  shiftAnchors(dx: number, dy: number, dz: number): number {
+    const anchors = device.activeSession ? [...device.activeSession[P_SESSION].trackedAnchors] : [];
+    for (const anchor of anchors) {
+      const m = anchor[P_ANCHOR].anchorSpace![P_SPACE].offsetMatrix;
+      m[12] += dx;
+      m[13] += dy;
+      m[14] += dz;
+    }
+    return anchors.length;
+  },
   /** A tap whose ray runs from the camera through `pointWorld` (as a screen tap's does). */
   async tapAt(pointWorld: [number, number, number]): Promise<void> {
     const controller = device.controllers.right!;

@@ -55,6 +55,7 @@ export async function openEmulatedApp(harness: BrowserHarness, emulatorPath: str
 
 interface EmulationApi {
   tapAt(point: [number, number, number]): Promise<void>;
+  shiftAnchors(dx: number, dy: number, dz: number): number;
   play(): void;
   cameraLog: number[];
   driver: { index: number; frames: unknown[] };
@@ -64,6 +65,11 @@ interface EmulationApi {
 /** A tap on the ground at `pointWorld` (the ray from the camera through it, as a screen tap's). */
 export async function tapAt(page: Page, pointWorld: readonly number[]): Promise<void> {
   await page.evaluate((p) => (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation.tapAt(p as [number, number, number]), [...pointWorld]);
+}
+
+/** Moves every anchor (a tracker's correction); returns how many there were. */
+export async function shiftAnchors(page: Page, offset: readonly number[]): Promise<number> {
+  return page.evaluate((o) => (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation.shiftAnchors(o[0]!, o[1]!, o[2]!), [...offset]);
 }
 
 export async function playRecording(page: Page): Promise<void> {

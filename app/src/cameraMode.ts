@@ -34,6 +34,7 @@ import {
 import type { ImageSamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
 import { assumedWorldFromCamera } from './assumedCameraPose.js';
+import { HeadingCalibration } from './headingCalibration.js';
 import type { RecordableMode, RecorderPatch, RecordingMetadata, SessionRecorder } from './sessionRecorder.js';
 
 export const CAMERA_HEIGHT_M = 1.4;
@@ -49,7 +50,7 @@ const DEG = Math.PI / 180;
 /** Where the place came from: the URL's lat/lon, the Geolocation API, or the fallback. */
 export type LocationSource = 'url' | 'geolocation' | 'fallback';
 
-interface CameraPlace {
+export interface CameraPlace {
   latitudeDeg: number;
   longitudeDeg: number;
   source: LocationSource;
@@ -80,6 +81,22 @@ function discRegion(cx: number, cy: number, r: number, n = 16): number[] {
   return out;
 }
 
+/** The place: the URL's `lat`/`lon`, else geolocation (3 s at most), else the fallback; with where it came from. */
+export async function placeFromParams(params: URLSearchParams): Promise<CameraPlace> {
+  const lat = Number(params.get('lat'));
+  const lon = Number(params.get('lon'));
+  if (params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180) return { latitudeDeg: lat, longitudeDeg: lon, source: 'url', gps: null };
+  const fix = await geolocate(3000);
+  if (fix) return { latitudeDeg: fix.latitude_deg, longitudeDeg: fix.longitude_deg, source: 'geolocation', gps: fix };
+  return { ...FALLBACK_LOCATION, source: 'fallback', gps: null };
+}
+
+/** The URL's `time` (UTC ms), or null: now. */
+export function fixedTimeFromParams(params: URLSearchParams): number | null {
+  const time = params.has('time') ? Date.parse(params.get('time')!) : Number.NaN;
+  return Number.isFinite(time) ? time : null;
+}
+
 export class CameraMode implements AppMode, RecordableMode {
   readonly kind = 'camera' as const;
   private readonly intrinsics: CameraIntrinsics;
@@ -105,6 +122,10 @@ export class CameraMode implements AppMode, RecordableMode {
   private recordHeadingDeg: number | null = null;
   private watchId: number | null = null;
   private readonly recordPose: number[] = new Array<number>(16).fill(0);
+  /** The heading calibration's next tap, or null; after one, the compass no longer sets the yaw. */
+  private calibrating: 'foot' | 'tip' | null = null;
+  private calibrated = false;
+  private readonly calibration = new HeadingCalibration();
   private readonly stopHeading: () => void;
   private readonly onOrientation = (event: DeviceOrientationEvent): void => {
     // beta 90°: the phone upright, the camera level; beta 45°: looking 45° down.
@@ -134,8 +155,10 @@ export class CameraMode implements AppMode, RecordableMode {
     const declination = (this.declinationDeg = magneticDeclination({ ...location, timeMs: this.nowMs() }).declinationDeg);
     this.stopHeading = watchHeading(window, (reading) => {
       if (reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
+      // Recorded even after a calibration (it is what the compass said); it only stops turning the view.
       this.trueHeading = trueHeadingDeg(reading.magneticHeadingDeg, declination);
       this.compass = { magnetic_heading_deg: reading.magneticHeadingDeg, ...(reading.accuracyDeg !== undefined && { accuracy_deg: reading.accuracyDeg }) };
+      if (this.calibrated) return;
       this.worldYawDeg = worldYawDegFromForwardAzimuth(this.trueHeading);
       this.lastSunMs = -Infinity;
     });
@@ -154,17 +177,7 @@ export class CameraMode implements AppMode, RecordableMode {
     document.body.append(video);
     await video.play();
     while (video.videoWidth === 0) await new Promise((r) => setTimeout(r, 20));
-    const lat = Number(params.get('lat'));
-    const lon = Number(params.get('lon'));
-    const given = params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180;
-    const fix = given ? null : await geolocate(3000);
-    const location: CameraPlace = given
-      ? { latitudeDeg: lat, longitudeDeg: lon, source: 'url', gps: null }
-      : fix
-        ? { latitudeDeg: fix.latitude_deg, longitudeDeg: fix.longitude_deg, source: 'geolocation', gps: fix }
-        : { ...FALLBACK_LOCATION, source: 'fallback', gps: null };
-    const time = params.has('time') ? Date.parse(params.get('time')!) : Number.NaN;
-    return new CameraMode(app, video, stream, location, Number.isFinite(time) ? time : null);
+    return new CameraMode(app, video, stream, await placeFromParams(params), fixedTimeFromParams(params));
   }
 
   private nowMs(): number {
@@ -208,12 +221,15 @@ export class CameraMode implements AppMode, RecordableMode {
   }
 
   recordingBlocker(): string {
+    if (this.calibrating) return 'Finish the heading calibration first.';
     return this.patches.length >= 2 ? '' : 'Tap a sunlit and a shadowed patch first: a recording needs at least one pair.';
   }
 
   recordingMetadata(): RecordingMetadata {
     this.recordStartMs = performance.now(); // frame times count from here; startUtcMs is the same instant
-    this.recordHeadingDeg = this.trueHeading;
+    // After a calibration the compass no longer turns the view, nor the recorded camera.
+    this.recordHeadingDeg = this.calibrated ? null : this.trueHeading;
+    const turned = this.recordHeadingDeg !== null;
     const fixed = this.fixedTimeMs !== null;
     const fixAltitude = this.location.gps?.altitude_m;
     return {
@@ -227,9 +243,9 @@ export class CameraMode implements AppMode, RecordableMode {
         location_source: this.location.source,
         elevation_source: fixAltitude !== undefined ? 'geolocation altitude' : 'none (0 m assumed)',
         time_source: fixed ? "the page URL's time= (frames count on from it)" : 'the device clock',
-        heading_source: this.trueHeading === null ? 'none: the camera is assumed to face true north' : 'compass plus the WMM declination',
+        heading_source: this.calibrated ? "the shadow-tip calibration (an upright object's foot and its shadow's tip)" : turned ? 'compass plus the WMM declination' : 'none: the camera is assumed to face true north',
         magnetic_declination_deg: Number(this.declinationDeg.toFixed(3)),
-        pose: `assumed, not tracked: ${CAMERA_HEIGHT_M} m above level ground, pitched down by the device tilt (${DEFAULT_PITCH_DOWN_DEG}° without one), turned by the compass since the start`,
+        pose: `assumed, not tracked: ${CAMERA_HEIGHT_M} m above level ground, pitched down by the device tilt (${DEFAULT_PITCH_DOWN_DEG}° without one)${turned ? ', turned by the compass since the start' : ''}`,
         intrinsics: `assumed pinhole, centred, ${NOMINAL_HORIZONTAL_FOV_DEG}° horizontal field of view`,
       },
     };
@@ -276,7 +292,40 @@ export class CameraMode implements AppMode, RecordableMode {
     return `camera ${this.intrinsics.width}×${this.intrinsics.height} · ${this.location.latitudeDeg.toFixed(2)}°, ${this.location.longitudeDeg.toFixed(2)}°`;
   }
 
+  /**
+   * The next two taps: the foot of an upright object and the tip of its shadow, on the ground
+   * under the assumed pose (level ground 1.4 m below, the device's tilt): the yaw from them is as
+   * good as that pose, and it replaces the compass's.
+   */
+  startHeadingCalibration(): void {
+    // A recording keeps one world yaw: a calibration would turn the world under it.
+    if (this.recorder) return this.app.hud.setHint('Stop the recording before calibrating the heading.');
+    this.calibrating = 'foot';
+    this.app.hud.setHint('Heading: tap the foot of an upright object standing in the sun.');
+  }
+
+  private calibrationTap(u: number, v: number): void {
+    const { width, height } = this.intrinsics;
+    const hit = this.app.view.groundPointAtPixel(u * width, v * height, width, height, this.point);
+    if (!hit) return void this.app.hud.setHint('That is not on the ground: tap lower in the image.');
+    if (this.calibrating === 'foot') {
+      this.calibration.setFoot(hit);
+      this.calibrating = 'tip';
+      return void this.app.hud.setHint('Now tap the tip of its shadow.');
+    }
+    this.calibrating = null;
+    this.position = solarPosition({ timeMs: this.nowMs(), ...this.location }, this.position);
+    const result = this.calibration.finish(hit, this.position);
+    if (result.status === 'ok') {
+      this.worldYawDeg = result.worldYawDeg;
+      this.calibrated = true;
+      this.lastSunMs = -Infinity;
+    }
+    this.app.hud.setHint(result.status === 'ok' ? `Heading set from the shadow: ${result.reason}.` : `No heading: ${result.reason}.`);
+  }
+
   tap(u: number, v: number): void {
+    if (this.calibrating) return this.calibrationTap(u, v);
     const { width, height } = this.intrinsics;
     const n = this.taps.length;
     const placing = n === 2 || n >= 5;

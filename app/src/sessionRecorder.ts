@@ -176,8 +176,11 @@ export class SessionRecorder {
    * Offers a frame taken `timeS` seconds after the start. `pose` (world_from_camera, 16 numbers)
    * and `intrinsics` default to the previous frame's. True when the frame was taken.
    */
-  addFrame(image: ImageBitmapSource, timeS: number, pose?: ArrayLike<number>, intrinsics?: CameraIntrinsics, info: RecorderFrameInfo = {}): boolean {
+  addFrame(image: ImageBitmapSource, givenTimeS: number, pose?: ArrayLike<number>, intrinsics?: CameraIntrinsics, info: RecorderFrameInfo = {}): boolean {
     if (this.state !== 'recording' || this.limitReached !== null) return false;
+    // A frame a moment before the start (an animation frame's time precedes the click that
+    // started the recording) counts as at the start; the rate cap then holds for the times written.
+    const timeS = Math.max(0, givenTimeS);
     if (timeS < this.lastTimeS + 1 / this.limits.maxFrameRateHz) return false;
     const previous = this.frames.at(-1);
     const k = intrinsics ?? previous?.intrinsics;
@@ -199,7 +202,7 @@ export class SessionRecorder {
     const gpsChanged = info.gps !== undefined && info.gps !== this.lastGps;
     if (gpsChanged) this.lastGps = info.gps;
     const record: FrameRecord = {
-      timeS: Math.max(0, timeS),
+      timeS,
       tag: info.tag ?? -1,
       worldFromCamera: Array.from(m as ArrayLike<number>, (x) => round(x, 9)),
       intrinsics: previous && sameIntrinsics(previous.intrinsics, k) ? previous.intrinsics : { ...k },

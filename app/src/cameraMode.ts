@@ -11,6 +11,11 @@
  *
  * Taps: the first two are a sunlit and a shadowed patch of the same material; the third places
  * the object; the next two add a pair; later ones move the object.
+ *
+ * Recording (sessionRecorder.ts): each new camera frame with the pose assumed here (turned by the
+ * compass since the start: assumedCameraPose.ts), the assumed intrinsics, the time, the compass
+ * reading and GPS fixes (when the person allowed location), the tapped patches as image patches
+ * and, per frame, where the tracker found them.
  */
 import {
   magneticDeclination,
@@ -20,13 +25,17 @@ import {
   watchHeading,
   worldYawDegFromForwardAzimuth,
   type CameraIntrinsics,
+  type RecordingCompass,
   type RecordingFrame,
+  type RecordingGps,
   type SolarPosition,
   type Vec3,
 } from '../../src/index.js';
 import type { ImageSamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
+import { assumedWorldFromCamera } from './assumedCameraPose.js';
 import { HeadingCalibration } from './headingCalibration.js';
+import type { RecordableMode, RecorderPatch, RecordingMetadata, SessionRecorder } from './sessionRecorder.js';
 
 export const CAMERA_HEIGHT_M = 1.4;
 export const NOMINAL_HORIZONTAL_FOV_DEG = 65;
@@ -38,14 +47,31 @@ export const TAP_RADIUS_SHARE = 0.035;
 const SUN_REFRESH_MS = 1000;
 const DEG = Math.PI / 180;
 
-function geolocate(timeoutMs: number): Promise<{ latitudeDeg: number; longitudeDeg: number } | null> {
+/** Where the place came from: the URL's lat/lon, the Geolocation API, or the fallback. */
+export type LocationSource = 'url' | 'geolocation' | 'fallback';
+
+export interface CameraPlace {
+  latitudeDeg: number;
+  longitudeDeg: number;
+  source: LocationSource;
+  /** The fix, when the person allowed location. */
+  gps: RecordingGps | null;
+}
+
+function gpsOf(p: GeolocationPosition): RecordingGps {
+  const { latitude, longitude, altitude, accuracy } = p.coords;
+  return {
+    latitude_deg: latitude,
+    longitude_deg: longitude,
+    ...(altitude !== null && Number.isFinite(altitude) && { altitude_m: altitude }),
+    ...(Number.isFinite(accuracy) && accuracy >= 0 && { accuracy_m: accuracy }),
+  };
+}
+
+function geolocate(timeoutMs: number): Promise<RecordingGps | null> {
   if (!('geolocation' in navigator)) return Promise.resolve(null);
   return new Promise((resolve) => {
-    navigator.geolocation.getCurrentPosition(
-      (p) => resolve({ latitudeDeg: p.coords.latitude, longitudeDeg: p.coords.longitude }),
-      () => resolve(null),
-      { timeout: timeoutMs, maximumAge: 600_000 },
-    );
+    navigator.geolocation.getCurrentPosition((p) => resolve(gpsOf(p)), () => resolve(null), { timeout: timeoutMs, maximumAge: 600_000 });
   });
 }
 
@@ -55,12 +81,14 @@ function discRegion(cx: number, cy: number, r: number, n = 16): number[] {
   return out;
 }
 
-/** The place: the URL's `lat`/`lon`, else geolocation (3 s at most), else the fallback. */
-export async function placeFromParams(params: URLSearchParams): Promise<{ latitudeDeg: number; longitudeDeg: number }> {
+/** The place: the URL's `lat`/`lon`, else geolocation (3 s at most), else the fallback; with where it came from. */
+export async function placeFromParams(params: URLSearchParams): Promise<CameraPlace> {
   const lat = Number(params.get('lat'));
   const lon = Number(params.get('lon'));
-  const given = params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180 ? { latitudeDeg: lat, longitudeDeg: lon } : null;
-  return given ?? (await geolocate(3000)) ?? FALLBACK_LOCATION;
+  if (params.has('lat') && params.has('lon') && Math.abs(lat) <= 90 && Math.abs(lon) <= 180) return { latitudeDeg: lat, longitudeDeg: lon, source: 'url', gps: null };
+  const fix = await geolocate(3000);
+  if (fix) return { latitudeDeg: fix.latitude_deg, longitudeDeg: fix.longitude_deg, source: 'geolocation', gps: fix };
+  return { ...FALLBACK_LOCATION, source: 'fallback', gps: null };
 }
 
 /** The URL's `time` (UTC ms), or null: now. */
@@ -69,7 +97,7 @@ export function fixedTimeFromParams(params: URLSearchParams): number | null {
   return Number.isFinite(time) ? time : null;
 }
 
-export class CameraMode implements AppMode {
+export class CameraMode implements AppMode, RecordableMode {
   readonly kind = 'camera' as const;
   private readonly intrinsics: CameraIntrinsics;
   private readonly worldFromCamera = new Array<number>(16).fill(0);
@@ -83,6 +111,17 @@ export class CameraMode implements AppMode {
   private worldYawDeg = 0;
   private pitchDownDeg = DEFAULT_PITCH_DOWN_DEG;
   private readonly taps: { u: number; v: number }[] = [];
+  private patches: ImageSamplerPatch[] = [];
+  private readonly declinationDeg: number;
+  /** The compass now: true heading, and the reading as the format keeps it; null without one. */
+  private trueHeading: number | null = null;
+  private compass: RecordingCompass | undefined;
+  private gps: RecordingGps | undefined;
+  private recorder: SessionRecorder | null = null;
+  private recordStartMs = 0;
+  private recordHeadingDeg: number | null = null;
+  private watchId: number | null = null;
+  private readonly recordPose: number[] = new Array<number>(16).fill(0);
   /** The heading calibration's next tap, or null; after one, the compass no longer sets the yaw. */
   private calibrating: 'foot' | 'tip' | null = null;
   private calibrated = false;
@@ -97,9 +136,10 @@ export class CameraMode implements AppMode {
     private readonly app: AppContext,
     private readonly video: HTMLVideoElement,
     private readonly stream: MediaStream,
-    private readonly location: { latitudeDeg: number; longitudeDeg: number },
+    private readonly location: CameraPlace,
     private readonly fixedTimeMs: number | null,
   ) {
+    this.gps = location.gps ?? undefined;
     const width = video.videoWidth;
     const height = video.videoHeight;
     const fx = width / 2 / Math.tan((NOMINAL_HORIZONTAL_FOV_DEG / 2) * DEG);
@@ -112,10 +152,14 @@ export class CameraMode implements AppMode {
     app.fitCanvas(width, height);
     app.view.placeObject([0, 0, -CAMERA_HEIGHT_M]);
     app.hud.setHint('Tap a sunlit patch of ground, then a shadowed patch of the same ground.');
-    const declination = magneticDeclination({ ...location, timeMs: this.nowMs() }).declinationDeg;
+    const declination = (this.declinationDeg = magneticDeclination({ ...location, timeMs: this.nowMs() }).declinationDeg);
     this.stopHeading = watchHeading(window, (reading) => {
-      if (this.calibrated || reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
-      this.worldYawDeg = worldYawDegFromForwardAzimuth(trueHeadingDeg(reading.magneticHeadingDeg, declination));
+      if (reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
+      // Recorded even after a calibration (it is what the compass said); it only stops turning the view.
+      this.trueHeading = trueHeadingDeg(reading.magneticHeadingDeg, declination);
+      this.compass = { magnetic_heading_deg: reading.magneticHeadingDeg, ...(reading.accuracyDeg !== undefined && { accuracy_deg: reading.accuracyDeg }) };
+      if (this.calibrated) return;
+      this.worldYawDeg = worldYawDegFromForwardAzimuth(this.trueHeading);
       this.lastSunMs = -Infinity;
     });
     window.addEventListener('deviceorientation', this.onOrientation);
@@ -141,18 +185,8 @@ export class CameraMode implements AppMode {
   }
 
   private updatePose(): void {
-    // Camera at (0, h, 0), yaw 0 (looking along −z), pitched down: R_x(−θ), column-major.
-    const t = -this.pitchDownDeg * DEG;
-    const m = this.worldFromCamera;
-    m.fill(0);
-    m[0] = 1;
-    m[5] = Math.cos(t);
-    m[6] = Math.sin(t);
-    m[9] = -Math.sin(t);
-    m[10] = Math.cos(t);
-    m[13] = CAMERA_HEIGHT_M;
-    m[15] = 1;
-    this.app.view.camera.setWorldFromCamera(m);
+    // Camera at (0, h, 0), yaw 0 (looking along −z; the world turns with the compass), pitched down.
+    this.app.view.camera.setWorldFromCamera(assumedWorldFromCamera(this.pitchDownDeg, 0, CAMERA_HEIGHT_M, this.worldFromCamera));
   }
 
   private updateSun(wallMs: number): void {
@@ -174,7 +208,76 @@ export class CameraMode implements AppMode {
     this.app.view.setFrameImage(video);
     this.app.estimator.submit(video, width, height, null, this.sun, this.frameNumber, nowMs);
     this.app.renderer.resetState();
+    if (this.recorder) this.recordFrame(nowMs);
     this.app.api.frame = this.frameNumber++;
+  }
+
+  private recordFrame(nowMs: number): void {
+    // One world yaw for the whole recording: a heading that moved by Δ since the start turns the camera by −Δ.
+    const turnDeg = this.trueHeading === null || this.recordHeadingDeg === null ? 0 : this.recordHeadingDeg - this.trueHeading;
+    assumedWorldFromCamera(this.pitchDownDeg, turnDeg, CAMERA_HEIGHT_M, this.recordPose);
+    const info = { tag: this.frameNumber, ...(this.gps && { gps: this.gps }), ...(this.compass && { compass: this.compass }) };
+    this.recorder!.addFrame(this.video, (nowMs - this.recordStartMs) / 1000, this.recordPose, this.intrinsics, info);
+  }
+
+  recordingBlocker(): string {
+    if (this.calibrating) return 'Finish the heading calibration first.';
+    return this.patches.length >= 2 ? '' : 'Tap a sunlit and a shadowed patch first: a recording needs at least one pair.';
+  }
+
+  recordingMetadata(): RecordingMetadata {
+    this.recordStartMs = performance.now(); // frame times count from here; startUtcMs is the same instant
+    // After a calibration the compass no longer turns the view, nor the recorded camera.
+    this.recordHeadingDeg = this.calibrated ? null : this.trueHeading;
+    const turned = this.recordHeadingDeg !== null;
+    const fixed = this.fixedTimeMs !== null;
+    const fixAltitude = this.location.gps?.altitude_m;
+    return {
+      startUtcMs: this.nowMs(),
+      location: { latitude_deg: this.location.latitudeDeg, longitude_deg: this.location.longitudeDeg, elevation_m: fixAltitude !== undefined ? Math.min(20000, Math.max(-1000, fixAltitude)) : 0 },
+      worldYawDeg: this.worldYawDeg,
+      description: 'lumbra app, camera mode: image patches tapped on the camera picture, pose and intrinsics assumed (no tracking).',
+      app: {
+        version: this.app.api.version,
+        mode: 'camera',
+        location_source: this.location.source,
+        elevation_source: fixAltitude !== undefined ? 'geolocation altitude' : 'none (0 m assumed)',
+        time_source: fixed ? "the page URL's time= (frames count on from it)" : 'the device clock',
+        heading_source: this.calibrated ? "the shadow-tip calibration (an upright object's foot and its shadow's tip)" : turned ? 'compass plus the WMM declination' : 'none: the camera is assumed to face true north',
+        magnetic_declination_deg: Number(this.declinationDeg.toFixed(3)),
+        pose: `assumed, not tracked: ${CAMERA_HEIGHT_M} m above level ground, pitched down by the device tilt (${DEFAULT_PITCH_DOWN_DEG}° without one)${turned ? ', turned by the compass since the start' : ''}`,
+        intrinsics: `assumed pinhole, centred, ${NOMINAL_HORIZONTAL_FOV_DEG}° horizontal field of view`,
+      },
+    };
+  }
+
+  attachRecorder(recorder: SessionRecorder | null): void {
+    const events = this.app.api.events;
+    events.removeEventListener('estimate', this.onEstimate);
+    if (this.watchId !== null) navigator.geolocation.clearWatch(this.watchId);
+    this.watchId = null;
+    this.recorder = recorder;
+    if (!recorder) return;
+    recorder.setPatches(this.recorderPatches());
+    events.addEventListener('estimate', this.onEstimate);
+    if (this.location.source === 'geolocation') this.watchId = navigator.geolocation.watchPosition((p) => (this.gps = gpsOf(p)), () => undefined, { maximumAge: 5000 });
+  }
+
+  /** After each estimate while recording: where the tracker found each patch in the frame measured. */
+  private readonly onEstimate = (): void => {
+    const result = this.app.estimator.lastResult;
+    if (!this.recorder || !result) return;
+    const tag = this.app.estimator.measuredTag;
+    for (const patch of result.patches) this.recorder.setPatchOffset(tag, patch.id, patch.visibility === 'tracking-lost' ? null : patch.trackedOffsetPx);
+  };
+
+  private recorderPatches(): RecorderPatch[] {
+    return this.patches.map((p) => ({
+      id: p.id,
+      label: p.label,
+      pair: p.pair,
+      outlinePx: Array.from({ length: p.regionPx.length / 2 }, (_, k) => [p.regionPx[2 * k]!, p.regionPx[2 * k + 1]!] as const),
+    }));
   }
 
   frameTimeS(): number {
@@ -195,6 +298,8 @@ export class CameraMode implements AppMode {
    * good as that pose, and it replaces the compass's.
    */
   startHeadingCalibration(): void {
+    // A recording keeps one world yaw: a calibration would turn the world under it.
+    if (this.recorder) return this.app.hud.setHint('Stop the recording before calibrating the heading.');
     this.calibrating = 'foot';
     this.app.hud.setHint('Heading: tap the foot of an upright object standing in the sun.');
   }
@@ -247,6 +352,8 @@ export class CameraMode implements AppMode {
       imageHeight: height,
     }));
     this.app.estimator.setPatches(patches);
+    this.patches = patches;
+    this.recorder?.setPatches(this.recorderPatches());
     this.app.hud.setHint(this.taps.length === 2 ? 'Tap the ground to place the object.' : 'Tap to move the object.');
   }
 
@@ -261,6 +368,7 @@ export class CameraMode implements AppMode {
   seek(): void {}
 
   dispose(): void {
+    this.attachRecorder(null);
     this.stopHeading();
     window.removeEventListener('deviceorientation', this.onOrientation);
     for (const track of this.stream.getTracks()) track.stop();

@@ -1,6 +1,6 @@
 /**
  * Where a recording's manifest and frames come from: a URL folder (the bundled sample) or files a
- * person picked or dropped. Either way the manifest is validated by the core
+ * person picked or dropped (a folder, or a `.zip` of one: zipRecordingSource.ts). Either way the manifest is validated by the core
  * (`parseRecordingJson`: every problem names the file and the field) before anything uses it, and
  * every size is bounded before it is read, so a hostile file costs at most the bounds below.
  */
@@ -10,6 +10,8 @@ import { formatRecordingErrors, parseRecordingJson, RECORDING_MANIFEST_FILE, typ
 export const MAX_MANIFEST_BYTES = 64 * 1024 * 1024;
 /** One frame image: far above any phone frame (a 16 384² JPEG is ~40 MB at high quality). */
 export const MAX_FRAME_BYTES = 48 * 1024 * 1024;
+/** A video-file recording's video (format `video`). */
+export const MAX_VIDEO_BYTES = 1024 * 1024 * 1024;
 /** Files taken from one pick or drop: the format's 100 000 frames plus the manifest. */
 export const MAX_PICKED_FILES = 100_001;
 
@@ -22,16 +24,16 @@ export interface RecordingSource {
   /** For messages: the folder's URL or the picked folder's name. */
   readonly name: string;
   readonly manifest: RecordingManifest;
-  /** The frame's image file. Rejects with a RecordingLoadError. */
+  /** The frame's image file (image recordings). Rejects with a RecordingLoadError. */
   frameBlob(index: number): Promise<Blob>;
+  /** The video file (video recordings: manifest `video`). Rejects with a RecordingLoadError. */
+  videoBlob(): Promise<Blob>;
 }
 
-function validated(text: string, fileName: string): RecordingManifest {
+/** The manifest in `text`, validated by the core; a RecordingLoadError naming `fileName` and the fields otherwise. */
+export function validated(text: string, fileName: string): RecordingManifest {
   const result = parseRecordingJson(text, fileName);
   if (!result.ok) throw new RecordingLoadError(formatRecordingErrors(result.errors));
-  if (result.manifest.video) {
-    throw new RecordingLoadError(`${fileName}: video: the app plays recordings of image frames only (this one has the video file "${result.manifest.video.file}")`);
-  }
   return result.manifest;
 }
 
@@ -66,6 +68,10 @@ export async function recordingFromUrl(folderUrl: string): Promise<RecordingSour
       const url = new URL(frame.image, base);
       return boundedResponseBlob(await fetch(url), `frames[${index}].image ${frame.image}`, MAX_FRAME_BYTES);
     },
+    async videoBlob() {
+      if (!manifest.video) throw new RecordingLoadError(`${base.pathname}: no video`);
+      return boundedResponseBlob(await fetch(new URL(manifest.video.file, base)), `video.file ${manifest.video.file}`, MAX_VIDEO_BYTES);
+    },
   };
 }
 
@@ -80,6 +86,8 @@ export interface PickedFile {
  * paths relative to it.
  */
 export async function recordingFromFiles(files: readonly PickedFile[]): Promise<RecordingSource> {
+  // Loaded when needed (it brings the zip reader), and so no import cycle with the module that needs this one.
+  if (files.length === 1 && /\.zip$/i.test(files[0]!.path)) return (await import('./zipRecordingSource.js')).recordingFromZip(files[0]!.file);
   if (files.length > MAX_PICKED_FILES) throw new RecordingLoadError(`${files.length} files picked: at most ${MAX_PICKED_FILES} (a manifest and its frames)`);
   let manifestFile: PickedFile | null = null;
   for (const f of files) {
@@ -87,7 +95,7 @@ export async function recordingFromFiles(files: readonly PickedFile[]): Promise<
     if (isManifest && (manifestFile === null || f.path.length < manifestFile.path.length)) manifestFile = f;
   }
   if (manifestFile === null) {
-    throw new RecordingLoadError(`no ${RECORDING_MANIFEST_FILE} among the ${files.length} file(s) picked: pick or drop the recording's folder, or its ${RECORDING_MANIFEST_FILE} with its frames`);
+    throw new RecordingLoadError(`no ${RECORDING_MANIFEST_FILE} among the ${files.length} file(s) picked: pick or drop the recording's folder, its .zip, or its ${RECORDING_MANIFEST_FILE} with its frames`);
   }
   if (manifestFile.file.size > MAX_MANIFEST_BYTES) {
     throw new RecordingLoadError(`${manifestFile.path}: ${manifestFile.file.size} bytes is more than the ${MAX_MANIFEST_BYTES} allowed`);
@@ -108,6 +116,14 @@ export async function recordingFromFiles(files: readonly PickedFile[]): Promise<
       if (file.size > MAX_FRAME_BYTES) throw new RecordingLoadError(`frames[${index}].image ${image}: ${file.size} bytes is more than the ${MAX_FRAME_BYTES} allowed`);
       return file;
     },
+    async videoBlob() {
+      const path = manifest.video?.file;
+      if (!path) throw new RecordingLoadError(`${manifestFile!.path}: no video`);
+      const file = byPath.get(path) ?? (prefix === '' ? byPath.get(path.slice(path.lastIndexOf('/') + 1)) : undefined);
+      if (!file) throw new RecordingLoadError(`video.file: ${path} was not among the picked files`);
+      if (file.size > MAX_VIDEO_BYTES) throw new RecordingLoadError(`video.file ${path}: ${file.size} bytes is more than the ${MAX_VIDEO_BYTES} allowed`);
+      return file;
+    },
   };
 }
 
@@ -126,8 +142,14 @@ export async function droppedFiles(items: DataTransferItemList): Promise<PickedF
   const out: PickedFile[] = [];
   const entries: FileSystemEntry[] = [];
   for (let i = 0; i < items.length; i++) {
-    const entry = items[i]!.webkitGetAsEntry();
+    const item = items[i]!;
+    const entry = item.webkitGetAsEntry();
     if (entry) entries.push(entry);
+    else if (item.kind === 'file') {
+      // No file-system entry (a drop made by a script, or a browser without entries): the file itself.
+      const file = item.getAsFile();
+      if (file) out.push({ path: file.name, file });
+    }
   }
   const walk = async (entry: FileSystemEntry, depth: number): Promise<void> => {
     if (out.length > MAX_PICKED_FILES || depth > 8) return;

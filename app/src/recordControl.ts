@@ -1,5 +1,5 @@
 /**
- * The Record / Stop button: shown while the mode can be recorded (camera mode; WebXR later),
+ * The Record / Stop button: shown while the mode can be recorded (camera mode, WebXR),
  * disabled with the reason until it can start (no pair tapped yet). Stop — or a limit, or leaving
  * the mode — saves: the recording is validated, zipped and downloaded as `lumbra-…zip` through an
  * `<a download>` and an object URL that is revoked afterwards. Problems go to the message box as

@@ -1,7 +1,7 @@
 /**
- * Records a session in lumbra's recording format, whichever mode feeds it (camera mode now, WebXR
- * later): `start(metadata)`, then per frame `addFrame(image, timeS, pose, intrinsics)`, the patches
- * with `setPatches` and, for image patches, where the tracker found them (`setPatchOffset`); then
+ * Records a session in lumbra's recording format, whichever mode feeds it (camera mode, WebXR):
+ * `start(metadata)`, then per frame `addFrame(image, timeS, pose, intrinsics)`, the patches with
+ * `setPatches` and, for image patches, where the tracker found them (`setPatchOffset`); then
  * `stop()` validates the manifest with the core's validator and packs the folder into a zip.
  *
  * Frames are encoded off the render loop (frameEncoder.ts), at most `maxFrameRateHz`. A frame that
@@ -88,7 +88,7 @@ export class RecorderError extends Error {
   override readonly name = 'RecorderError';
 }
 
-/** A mode that can be recorded (camera mode; WebXR later). */
+/** A mode that can be recorded (camera mode, WebXR). */
 export interface RecordableMode {
   /** Why recording cannot start now ('' when it can), e.g. no pair tapped yet. */
   recordingBlocker(): string;
@@ -170,6 +170,14 @@ export class SessionRecorder {
       if (!this.patches.has(patch.id)) this.patchIds.push(patch.id);
       this.patches.set(patch.id, patch);
     }
+  }
+
+  /**
+   * Whether `addFrame` at `timeS` would get past the state, the limits and the rate cap: a mode
+   * whose frame costs a read-back (WebXR's camera image) reads it only then.
+   */
+  wantsFrame(givenTimeS: number): boolean {
+    return this.state === 'recording' && this.limitReached === null && Math.max(0, givenTimeS) >= this.lastTimeS + 1 / this.limits.maxFrameRateHz;
   }
 
   /**

@@ -25,6 +25,7 @@ export class XrHeading {
   private compassCos = 0;
   private compassFirstMs = Number.NaN;
   private position: SolarPosition | undefined;
+  private held = false;
   private readonly stop: () => void;
 
   /** `onChange` runs when ψ changes (the sun must be turned again). */
@@ -54,8 +55,13 @@ export class XrHeading {
     else this.state.headingReason = `heading calibration failed (${result.status}): ${result.reason}; the heading is unchanged`;
   }
 
+  /** While held (a recording keeps one world yaw), compass readings do not change ψ. */
+  hold(held: boolean): void {
+    this.held = held;
+  }
+
   private onReading(reading: HeadingReading, declinationDeg: number): void {
-    if (this.state.headingSource === 'shadow-tip' || reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
+    if (this.held || this.state.headingSource === 'shadow-tip' || reading.status !== 'ok' || reading.magneticHeadingDeg === undefined) return;
     const worldAzimuthDeg = reading.axis === 'screen-top' ? this.topAzimuthDeg : this.forwardAzimuthDeg;
     if (!Number.isFinite(worldAzimuthDeg)) return;
     const now = performance.now();

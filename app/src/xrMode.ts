@@ -16,6 +16,8 @@
  * - Lighting estimation: the browser's estimate is shown beside lumbra's (xrLightEstimate.ts).
  * - Heading: the session's space has no north. The compass plus the WMM declination set the world
  *   yaw over the first seconds; the shadow-tip calibration (two taps) replaces it exactly.
+ * - Recording (xrRecording.ts): the camera image, the view's pose and projection, the anchored
+ *   patches, the yaw in use and the place, once a pair is tapped and there are camera pixels.
  */
 import {
   solarPosition,
@@ -28,13 +30,15 @@ import {
 } from '../../src/index.js';
 import type { WorldSamplerPatch } from '../../src/gpu/index.js';
 import type { AppContext, AppMode } from './appMode.js';
-import { fixedTimeFromParams, placeFromParams } from './cameraMode.js';
+import { fixedTimeFromParams, placeFromParams, type CameraPlace } from './cameraMode.js';
+import type { RecordableMode, RecordingMetadata, SessionRecorder } from './sessionRecorder.js';
 import { TapSequence } from './tapSequence.js';
 import { XrAnchoredPoint } from './xrAnchoredPoint.js';
 import { XrCameraFrame } from './xrCameraFrame.js';
 import { XrHeading } from './xrHeading.js';
 import { XrLightReader } from './xrLightEstimate.js';
 import { XrReticle } from './xrReticle.js';
+import { XrRecording } from './xrRecording.js';
 import { createXrState, NO_CAMERA_PIXELS_REASON, type LumbraXrState, type PlacedPoint } from './xrState.js';
 import { xrStatusText } from './xrStatusText.js';
 import { featureEnabled } from './xrTypes.js';
@@ -48,7 +52,7 @@ interface XrParts {
   session: XRSession;
   hitTestSource: XRHitTestSource;
   light: XrLightReader | null;
-  location: { latitudeDeg: number; longitudeDeg: number };
+  location: CameraPlace;
   fixedTimeMs: number | null;
 }
 
@@ -63,7 +67,7 @@ export async function xrSupported(): Promise<boolean> {
   }
 }
 
-export class XrMode implements AppMode {
+export class XrMode implements AppMode, RecordableMode {
   readonly kind = 'xr' as const;
   readonly state: LumbraXrState = createXrState();
   private readonly reticle = new XrReticle();
@@ -87,6 +91,7 @@ export class XrMode implements AppMode {
   private readonly viewerForward: Vec3 = [0, 0, -1];
   private readonly overlayControls: HTMLElement[];
   private readonly heading: XrHeading;
+  private readonly recording: XrRecording;
   private readonly onBeforeSelect = (event: Event): void => event.preventDefault();
   private readonly onEnd = (): void => {
     this.ended = true;
@@ -115,6 +120,7 @@ export class XrMode implements AppMode {
     this.overlayControls = ['controls', 'hud', 'message'].map((id) => document.getElementById(id)).filter((e): e is HTMLElement => e !== null);
     for (const e of this.overlayControls) e.addEventListener('beforexrselect', this.onBeforeSelect);
     this.heading = new XrHeading(state, parts.location, () => this.nowUtcMs(), () => (this.lastSunMs = -Infinity));
+    this.recording = new XrRecording(app.renderer.getContext() as WebGL2RenderingContext, parts.location);
     app.hud.setHint(this.sequence.hint);
     document.body.classList.add('xr');
   }
@@ -164,8 +170,10 @@ export class XrMode implements AppMode {
     if (!view) return;
     this.readViewerForward(view.transform.matrix);
     this.heading.readView(view.transform.matrix);
-    if (this.cameraFrame.read(this.app.renderer, view, this.nowUtcMs())) this.measure();
-    else this.withoutPixels();
+    if (this.cameraFrame.read(this.app.renderer, view, this.nowUtcMs())) {
+      this.recording.frame(nowMs, this.cameraFrame, this.frameNumber);
+      this.measure();
+    } else this.withoutPixels();
     this.showStatus();
   }
 
@@ -230,6 +238,7 @@ export class XrMode implements AppMode {
     this.patchPoints.push(new XrAnchoredPoint(point, anchor.promise, anchor.by));
     this.app.estimator.setPatches(this.patches);
     this.app.view.setPatchOutlines(this.patches);
+    this.recording.setPatches(this.patches, this.patchPoints);
     this.publishPlaced();
   }
 
@@ -242,14 +251,17 @@ export class XrMode implements AppMode {
 
   private followAnchors(xrFrame: XRFrame, referenceSpace: XRReferenceSpace): void {
     const { estimator, view } = this.app;
+    let moved = false;
     for (let i = 0; i < this.patchPoints.length; i++) {
       const point = this.patchPoints[i]!;
       if (point.update(xrFrame, referenceSpace)) {
         estimator.sampler.setWorldPatchOffset(i, point.offsetWorld);
         view.setPatchOutlineOffset(i, point.offsetWorld);
+        moved = true;
       }
       this.state.placed[i]!.anchor = point.state;
     }
+    if (moved) this.recording.setPatches(this.patches, this.patchPoints); // rare: a tracker's correction
     const object = this.objectPoint;
     if (object) {
       if (object.update(xrFrame, referenceSpace)) view.placeObject(object.positionWorld);
@@ -302,8 +314,28 @@ export class XrMode implements AppMode {
   }
 
   startHeadingCalibration(): void {
+    // A recording keeps one world yaw: a calibration would turn the world under it.
+    if (this.recording.recorder) return this.app.hud.setHint('Stop the recording before calibrating the heading.');
     this.sequence.startCalibration();
     this.app.hud.setHint(this.sequence.hint);
+  }
+
+  recordingBlocker(): string {
+    const next = this.sequence.next;
+    return this.recording.blocker(this.state, this.patches.length, next === 'foot' || next === 'tip');
+  }
+
+  recordingMetadata(): RecordingMetadata {
+    const first = this.patches[0]?.shape;
+    const point = this.patchPoints[0]?.positionWorld ?? this.groundPoint;
+    const normal = first?.type === 'disc' ? first.normal : this.groundNormal;
+    return this.recording.metadata(this.state, this.nowUtcMs(), this.parts.fixedTimeMs !== null, point, normal, this.app.api.version);
+  }
+
+  attachRecorder(recorder: SessionRecorder | null): void {
+    this.recording.recorder = recorder;
+    this.heading.hold(recorder !== null);
+    this.recording.setPatches(this.patches, this.patchPoints);
   }
 
   frameTimeS(): number {
@@ -335,6 +367,8 @@ export class XrMode implements AppMode {
     const { app } = this;
     const { view } = app;
     this.heading.dispose();
+    this.attachRecorder(null); // the record control saves what was recorded when it sees the mode gone
+    this.recording.dispose();
     for (const e of this.overlayControls) e.removeEventListener('beforexrselect', this.onBeforeSelect);
     this.parts.session.removeEventListener('end', this.onEnd);
     this.taps.dispose();

@@ -4,9 +4,10 @@
 #                   openssl); the bundled sample plays by default.
 #   make app-build  the app as a static site in dist/app/ (relative URLs, the sample beside it).
 #   make app-preview  serve that build at http://localhost:4173/app/ (what a static host serves).
+#   make app-screenshot  regenerate docs/images/app-demo.png (the README's picture of the demo).
 #   make soak       10 minutes of playback with flat memory (not part of make test).
 # The app's end-to-end tests (test/app/*.test.ts) run in `make test` with the other vitest files.
-.PHONY: app-demo app-build app-preview soak app-typecheck
+.PHONY: app-screenshot app-demo app-build app-preview soak app-typecheck
 
 APP_PORT ?= 5173
 APP_CERT_DIR := node_modules/.lumbra-app-cert
@@ -26,6 +27,9 @@ app-build: install
 
 app-preview: app-build
 	npx vite preview -c app/vite.config.ts --outDir dist/app --port 4173 --strictPort
+
+app-screenshot: install $(CHROMIUM_STAMP)
+	node --import tsx scripts/app-screenshot.ts --out docs/images/app-demo.png
 
 app-typecheck: install
 	npx tsc -p app/tsconfig.json --noEmit

@@ -218,16 +218,19 @@ ${betaError[PLAIN]!.toFixed(2)} % for the plain means, ${betaError[LUMBRA]!.toFi
 is the best statistic; the robust mean earns its keep only where a tap catches a leaf or a speck
 (test/radiometry/patchStatistics.test.ts).
 
-Variants tried for this goal and not kept — four kinds, each motivated by a look at the pixels
+Variants tried for this goal and not kept — three kinds, each motivated by a look at the pixels
 rather than picked from many, a few settings each for the first two: snapping the taps to the most
-homogeneous or best-matching window within ±12 px (4.09–4.26), shortest-half means (4.11–4.24),
-per-channel medians (row above), and a floor of one 8-bit code step under the robust σ (3.99, a
-one-off). The last answers a flaw the pixels show: on dark, JPEG-flattened taps over half the
-pixels share the median's code value, the MAD collapses, σ falls to its floor of 1 % of the
-median and lumbra's robust mean drops good pixels one or two code values away (p12_1 keeps
-${d('p12_1').shadowTap.robustPixelCount} and p8_1 ${d('p8_1').shadowTap.robustPixelCount} of their 576 shadow-tap pixels, per-pair table). Keeping them does not move this
-score, so lumbra's rule (and the GPU sampler's copy of it) is unchanged. No per-image parameter is
-used anywhere.
+homogeneous or best-matching window within ±12 px (4.09–4.26), shortest-half means (4.11–4.24)
+and per-channel medians (row above). One flaw the pixels show is fixed instead: on dark,
+JPEG-flattened taps over half the pixels share the median's code value and the MAD reads 0; with σ
+at its floor of 1 % of the median, the robust mean dropped good pixels one or two code values away
+(p12_1 kept 356 and p8_1 440 of their 576 shadow-tap pixels). σ now has a second floor, 1.4826·Δ/2
+for Δ the image's code step at the median's level (src/radiometry/patchStatistics.ts; the GPU
+sampler uses the same rule), so p12_1 keeps ${d('p12_1').shadowTap.robustPixelCount} and p8_1 ${d('p8_1').shadowTap.robustPixelCount} (per-pair table). On synthetic flat,
+dark, quantised grey patches it removes a bias of 1–3 % (test/radiometry/patchStatistics.test.ts);
+on these clean taps it does not help: lumbra's mean ΔE00 goes from 3.9859 to ${lumbra.meanDeltaE00.toFixed(4)} and its β error
+from 3.62 % to ${betaError[LUMBRA]!.toFixed(2)} %. The rule is kept for the bias it removes, not for this score. No per-image
+parameter is used anywhere.
 
 ![real shadow with the taps, lumbra's virtual shadow, grey shadow](images/real-shadows.jpg)
 

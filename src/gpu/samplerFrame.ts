@@ -21,7 +21,11 @@ export interface SamplerFrame {
   /** The image's size, pixels (the texture may be larger: only this part is read). */
   width: number;
   height: number;
-  /** `srgb`: 8-bit sRGB-encoded values (decoded exactly per pixel); `linear`: linear values (a float texture, or an SRGB8_ALPHA8 texture the GPU decodes). */
+  /**
+   * `srgb`: 8-bit sRGB-encoded values (decoded exactly per pixel; their code step sets a floor
+   * on the robust σ, as `linearImageFromSrgb8`'s quantisation does on the CPU); `linear`: linear
+   * values (a float texture, or an SRGB8_ALPHA8 texture the GPU decodes), no code step assumed.
+   */
   encoding: FrameEncoding;
   /** True when texel row 0 is the bottom of the image (GL order; WebXR camera images). */
   bottomUp: boolean;

@@ -10,24 +10,55 @@
  * A clipped pixel (any channel at or above the image's clip threshold) is no measurement: it is
  * counted, reported and excluded from both means (DESIGN.md).
  *
+ * The MAD is blind below the image's code step: when more than half of a patch's pixels share the
+ * median's code value (a dark shadow in 8-bit video, a JPEG-flattened block) it reads 0, whatever
+ * the real spread. So σ has floors (`robustSigma`): one from the code step of the image's
+ * quantisation at the median's level, one relative to the median for images without one.
+ *
  * References
  * - Hampel, F. R. (1974). The influence curve and its role in robust estimation. JASA 69(346).
  * - Rousseeuw, P. J. & Croux, C. (1993). Alternatives to the median absolute deviation. JASA 88(424).
+ * - Bennett, W. R. (1948). Spectra of quantized signals. Bell System Technical Journal 27(3);
+ *   Widrow, B. & Kollár, I. (2008). Quantization Noise, Cambridge University Press, ch. 4–5:
+ *   a uniform quantiser of step Δ adds an error of standard deviation Δ/√12.
  */
 import quickselect from 'quickselect';
 import type { LinearImage } from './linearImage.js';
 import { relativeLuminance } from './luminance.js';
+import { codeStepLinear, type Quantisation } from './quantisation.js';
 import type { Rgb } from './rgb.js';
 
 /** Pixels further than this many robust σ from the median luminance are outliers. */
 export const DEFAULT_ROBUST_CLIP_SIGMAS = 3;
 /** 1.4826 · MAD is a consistent estimate of σ for normally distributed data (Rousseeuw & Croux 1993). */
-const MAD_TO_SIGMA = 1.4826;
+export const MAD_TO_SIGMA = 1.4826;
 /**
- * Lower bound on the robust σ, relative to the median luminance. It keeps a flat patch (MAD = 0:
- * a rendered surface, or 8-bit quantisation) from rejecting pixels one code value away.
+ * Lower bound on the robust σ, relative to the median luminance: deviations under 3 % are no
+ * outliers worth dropping (a leaf or a speck differs by far more). It is what keeps a flat patch of
+ * an image without a known quantisation (a float render; MAD = 0) from rejecting pixels that are
+ * a hair off the median.
  */
-const MIN_RELATIVE_SIGMA = 0.01;
+export const MIN_RELATIVE_SIGMA = 0.01;
+/**
+ * Lower bound on the robust σ in code steps Δ of the image's quantisation at the median's level:
+ * 1.4826 · Δ/2. The MAD of pixels that sit on codes Δ apart is itself only resolved to about half
+ * a step — a MAD that reads 0 says that more than half the pixels lie within ±Δ/2 of the median,
+ * that is, a MAD below Δ/2 — so σ = 1.4826·MAD is not known below 1.4826·Δ/2 ≈ 0.74 Δ. With the
+ * 3σ clip that keeps every pixel within 2.2 codes of the median (±1 and ±2 codes: a dark patch's
+ * noise), and drops what is 3 codes off or more. The floor lies above the Δ/√12 ≈ 0.29 Δ of the
+ * quantisation error itself (Bennett 1948), so rounding alone never makes an outlier.
+ */
+export const MIN_SIGMA_CODE_STEPS = MAD_TO_SIGMA / 2;
+
+/**
+ * The robust σ of a patch's luminance from its MAD and median, as the CPU and the GPU sampler
+ * (shaders/rankSearchShaders.ts) compute it: 1.4826·MAD, but at least 1 % of the median, at least
+ * 1.4826·Δ/2 for the image's code step Δ at the median's level, and at least 10⁻¹².
+ */
+export function robustSigma(madLuminance: number, medianLuminance: number, quantisation?: Quantisation): number {
+  const codeStep = quantisation ? codeStepLinear(quantisation, medianLuminance) : 0;
+  return Math.max(MAD_TO_SIGMA * madLuminance, MIN_RELATIVE_SIGMA * Math.abs(medianLuminance), MIN_SIGMA_CODE_STEPS * codeStep, 1e-12);
+}
 
 export interface PatchStatistics {
   /** Pixels in the region. */
@@ -148,8 +179,7 @@ export function patchStatistics(
   const scratch = luminance.slice(0, validCount);
   const medianY = medianInPlace(scratch);
   for (let k = 0; k < validCount; k++) scratch[k] = Math.abs(scratch[k]! - medianY);
-  const sigma = Math.max(MAD_TO_SIGMA * medianInPlace(scratch), MIN_RELATIVE_SIGMA * Math.abs(medianY), 1e-12);
-  const limit = clipSigmas * sigma;
+  const limit = clipSigmas * robustSigma(medianInPlace(scratch), medianY, image.quantisation);
 
   // Pass 3: mean and spread of the inliers (the middle pixels always are).
   let sr = 0, sg = 0, sb = 0, srr = 0, sgg = 0, sbb = 0;

@@ -25,6 +25,17 @@ export function linearToSrgb(linear: number): number {
   return 1.055 * linear ** (1 / 2.4) - 0.055;
 }
 
+/**
+ * The decode's slope dL/dE at the encoded value E of the linear value `linear` (IEC 61966-2-1's
+ * decode, differentiated): 1/12.92 on the toe; on the power segment L = ((E + 0.055)/1.055)^2.4,
+ * so dL/dE = (2.4/1.055)·((E + 0.055)/1.055)^1.4 = (2.4/1.055)·L^(1.4/2.4). How much linear light
+ * one step of the encoded value is worth at that level (quantisation.ts).
+ */
+export function srgbDecodeSlopeAtLinear(linear: number): number {
+  if (linear <= ENCODE_KNEE) return 1 / 12.92;
+  return (2.4 / 1.055) * linear ** (1.4 / 2.4);
+}
+
 /** Decode table for 8-bit sRGB code values: `SRGB8_TO_LINEAR[v] = srgbToLinear(v / 255)`. */
 export const SRGB8_TO_LINEAR: Float64Array = (() => {
   const table = new Float64Array(256);

@@ -13,7 +13,7 @@ import { projectPatch, rasterizePolygon } from '../../src/recording/projection.j
 import type { RecordingManifest } from '../../src/recording/manifest.js';
 import type { SamplerPatch } from '../../src/gpu/samplerPatch.js';
 import type { SampleFramesArgs, SampleFramesResult } from './pages/gpuScenes.js';
-import { circlePolygon, readPngRgba8, runScenario, syntheticFrame, toBase64, type SyntheticRegion, gpuTestPage } from './gpuTestTools.js';
+import { circlePolygon, readPngRgba8, runScenario, seededRandom, syntheticFrame, toBase64, type SyntheticRegion, gpuTestPage } from './gpuTestTools.js';
 import { readFileSync } from 'node:fs';
 
 const TOLERANCE = 1e-3;
@@ -137,6 +137,78 @@ describe('GPU patch statistics on synthetic frames with specks, clipped and flat
     expect(rejectedSomewhere).toBeGreaterThan(50);
     expect(out.results[0]!.patches[3]!.statistics.validPixelCount).toBe(0);
     expect(out.results[0]!.patches[3]!.statistics.clippedFraction).toBe(1);
+    expect(out.objectsAfterDispose).toBe(0);
+  }, 120_000);
+});
+
+/**
+ * Flat, dark, grey patches of 8-bit sRGB (a shadow in phone video): encoded level e0 (codes) plus
+ * uniform noise of ±0.7 code, rounded, so most pixels share the median's code and the MAD is 0.
+ * σ's floor of 1.4826·Δ/2 for the code step Δ (patchStatistics.ts `robustSigma`) keeps the pixels
+ * one code off on the CPU; the GPU must keep the same ones (the old 1 % floor dropped them there).
+ */
+describe('GPU patch statistics on flat, dark, quantised patches', () => {
+  const width = 120, height = 90, halfWidth = 0.7;
+  const levels = [
+    { id: 'code-20.4', e0: 20.4, rect: [6, 6, 38, 38] },
+    { id: 'code-30.3', e0: 30.3, rect: [44, 6, 76, 38] },
+    { id: 'code-60.3', e0: 60.3, rect: [82, 6, 114, 38] },
+  ];
+  const decodeIec = (code: number): number => {
+    const e = code / 255;
+    return e <= 0.04045 ? e / 12.92 : ((e + 0.055) / 1.055) ** 2.4;
+  };
+  /** The analytic mean: code k has probability |[k − ½, k + ½] ∩ [e0 − a, e0 + a]| / 2a. */
+  function expectedMean(e0: number): number {
+    let mean = 0;
+    for (let k = Math.floor(e0 - halfWidth); k <= Math.ceil(e0 + halfWidth); k++) {
+      mean += (Math.max(0, Math.min(k + 0.5, e0 + halfWidth) - Math.max(k - 0.5, e0 - halfWidth)) / (2 * halfWidth)) * decodeIec(k);
+    }
+    return mean;
+  }
+  /** The textured background of syntheticFrame, with each level's rectangle (one pixel wider) grey and noisy. */
+  function frame(seed: number): Uint8Array {
+    const data = syntheticFrame(width, height, [], seed);
+    const random = seededRandom(1000 + seed);
+    for (const { e0, rect } of levels) {
+      for (let y = rect[1]! - 1; y <= rect[3]!; y++) {
+        for (let x = rect[0]! - 1; x <= rect[2]!; x++) {
+          const code = Math.round(e0 + halfWidth * (2 * random() - 1));
+          data.fill(code, 4 * (y * width + x), 4 * (y * width + x) + 3);
+        }
+      }
+    }
+    return data;
+  }
+
+  it('keep the pixels one code off the median, as the CPU does, seeds 1–4', async () => {
+    const patches: SamplerPatch[] = levels.map(({ id, rect: [x0, y0, x1, y1] }) => ({ id, label: 'shadow', pair: id, regionPx: [x0!, y0!, x1!, y0!, x1!, y1!, x0!, y1!], imageWidth: width, imageHeight: height, track: false }));
+    const frames = [1, 2, 3, 4].map(frame);
+    const out = await runScenario<SampleFramesResult>(page(), 'sampleFrames', {
+      patches,
+      frames: frames.map((data) => ({ width, height, pixels: toBase64(data), camera: null })),
+    } satisfies SampleFramesArgs);
+    expect(out.glErrors).toEqual([]);
+    expect(out.results).toHaveLength(frames.length);
+    const sums = levels.map(() => 0);
+    for (const result of out.results) {
+      const image = linearImageFromSrgb8(width, height, frames[result.frame]!, 4);
+      levels.forEach(({ id, rect: [x0, y0, x1, y1] }, p) => {
+        const cpu = patchStatistics(image, rasterizePolygon([[x0!, y0!], [x1!, y0!], [x1!, y1!], [x0!, y1!]], width, height));
+        const gpu = result.patches[p]!.statistics;
+        const label = `seed ${result.frame + 1} ${id}`;
+        expectStatisticsClose(gpu, cpu, label);
+        // Every pixel lies within ±1 code of the median: both paths keep them all.
+        expect(cpu.robustPixelCount, label).toBe(cpu.validPixelCount);
+        expect(gpu.robustPixelCount, label).toBe(cpu.robustPixelCount);
+        // Same pixels kept: the means differ only by float32 summation (~1e-7 relative).
+        for (let c = 0; c < 3; c++) expect(Math.abs(gpu.robustMean[c]! / cpu.robustMean[c]! - 1), `${label} robustMean[${c}]`).toBeLessThan(1e-5);
+        sums[p] = sums[p]! + gpu.robustMean[1]!;
+      });
+    }
+    // Against the analytic mean: 4 patches of ~1000 pixels, a pixel's spread ≈ 0.5 code ≈ 3.5 % at
+    // code 20, so a sampling error ≈ 0.06 %; 0.3 % is ~5 of it, and the old rule was 1–3 % low.
+    levels.forEach(({ id, e0 }, p) => expect(Math.abs(sums[p]! / out.results.length / expectedMean(e0) - 1), id).toBeLessThan(3e-3));
     expect(out.objectsAfterDispose).toBe(0);
   }, 120_000);
 });

@@ -2,7 +2,7 @@
 // so they come from the construction, not from lumbra's output.
 import fc from 'fast-check';
 import { describe, expect, it } from 'vitest';
-import type { LinearImage } from '../../src/radiometry/linearImage.js';
+import { linearImageFromSrgb8, type LinearImage } from '../../src/radiometry/linearImage.js';
 import { patchStatistics, rectPixelIndices } from '../../src/radiometry/patchStatistics.js';
 
 function imageOf(width: number, height: number, pixel: (x: number, y: number) => [number, number, number]): LinearImage {
@@ -87,5 +87,75 @@ describe('patchStatistics', () => {
         return all.every((v) => !Number.isNaN(v));
       }),
     );
+  });
+});
+
+/**
+ * Flat grey patches of 8-bit sRGB video in shadow: the encoded level e0 (in codes) plus uniform
+ * noise of half-width a codes, rounded to codes. The expected linear mean is analytic: code k has
+ * probability |[k − ½, k + ½] ∩ [e0 − a, e0 + a]| / 2a, decoded through IEC 61966-2-1 written out
+ * here. With a = 0.7 most pixels share one code, so the MAD is 0.
+ */
+describe('patchStatistics on flat, dark, quantised patches', () => {
+  const decodeIec = (code: number): number => {
+    const e = code / 255;
+    return e <= 0.04045 ? e / 12.92 : ((e + 0.055) / 1.055) ** 2.4;
+  };
+  const halfWidth = 0.7;
+  function expectedMean(e0: number): number {
+    let mean = 0;
+    for (let k = Math.floor(e0 - halfWidth); k <= Math.ceil(e0 + halfWidth); k++) {
+      const overlap = Math.max(0, Math.min(k + 0.5, e0 + halfWidth) - Math.max(k - 0.5, e0 - halfWidth));
+      mean += (overlap / (2 * halfWidth)) * decodeIec(k);
+    }
+    return mean;
+  }
+  /** A 24×24 grey RGB patch, seeded; `speck` of the pixels (every n-th) replaced by code `speckCode`. */
+  function patchPixels(e0: number, seed: number, speckEvery = 0, speckCode = 0): Uint8Array {
+    const rand = noise(seed);
+    const px = new Uint8Array(24 * 24 * 3);
+    for (let i = 0; i < 24 * 24; i++) {
+      const code = speckEvery > 0 && i % speckEvery === 0 ? speckCode : Math.round(e0 + halfWidth * rand());
+      px[3 * i] = px[3 * i + 1] = px[3 * i + 2] = code;
+    }
+    return px;
+  }
+  const all = Uint32Array.from({ length: 24 * 24 }, (_, i) => i);
+  const patches = 16;
+  /**
+   * Tolerance on the mean of 16 patches' robust means, relative: 0.2 %. The sampling error of
+   * 16 × 576 pixels is about 0.04 % (a pixel's spread ≈ 0.5 code ≈ 3.5 % at code 20, over √9216),
+   * so 0.2 % is ~5 standard errors; the old rule (σ floor 1 % of the median) drops every pixel one
+   * code off the median and is 1–3 % low here.
+   */
+  const TOLERANCE = 2e-3;
+
+  for (const e0 of [20.4, 30.3, 60.3]) {
+    it(`keeps pixels one code off the median: the robust mean is the true mean at code ${e0}`, () => {
+      let sum = 0;
+      for (let seed = 1; seed <= patches; seed++) {
+        const stats = patchStatistics(linearImageFromSrgb8(24, 24, patchPixels(e0, seed), 3), all);
+        expect(stats.robustPixelCount, `seed ${seed}`).toBe(576);
+        sum += stats.robustMean[1]!;
+      }
+      expect(Math.abs(sum / patches / expectedMean(e0) - 1)).toBeLessThan(TOLERANCE);
+    });
+  }
+
+  it('still drops specks a few codes away (code 30.3, 1 in 16 pixels at code 36)', () => {
+    let sum = 0;
+    for (let seed = 1; seed <= patches; seed++) {
+      const stats = patchStatistics(linearImageFromSrgb8(24, 24, patchPixels(30.3, seed, 16, 36), 3), all);
+      expect(stats.robustPixelCount, `seed ${seed}`).toBe(576 - 36);
+      sum += stats.robustMean[1]!;
+    }
+    expect(Math.abs(sum / patches / expectedMean(30.3) - 1)).toBeLessThan(TOLERANCE);
+  });
+
+  it('without a known quantisation (a float image) keeps the 1 % floor, and drops the next code', () => {
+    const image = linearImageFromSrgb8(24, 24, patchPixels(30.3, 1), 3);
+    const stats = patchStatistics({ ...image, quantisation: undefined }, all);
+    expect(stats.robustPixelCount).toBeLessThan(576 * 0.8); // about 36 % of the pixels are on code 31
+    expect(stats.robustMean[1]! / expectedMean(30.3) - 1).toBeLessThan(-0.01);
   });
 });

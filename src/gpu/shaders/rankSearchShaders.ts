@@ -17,18 +17,22 @@
  *   it, the largest x (the lower middle value when it is not in the interval);
  * - `RANK_RESULT_SHADER` (per patch): the rank's value = the mean inside the interval; the median
  *   of an even count averages it with the lower middle value. `MEDIAN` writes (median, 0, 0, 0);
- *   `MAD` writes (median, MAD, limit, 0) with σ = max(1.4826·MAD, 0.01·|median|, 10⁻¹²) and
- *   limit = robustClipSigmas·σ (patchStatistics.ts; Rousseeuw & Croux 1993: 1.4826·MAD estimates
- *   σ for a normal).
+ *   `MAD` writes (median, MAD, limit, 0) with σ = max(1.4826·MAD, 0.01·|median|, 1.4826·Δ/2,
+ *   10⁻¹²) and limit = robustClipSigmas·σ, Δ the code step of an 8-bit sRGB source at the median's
+ *   level (0 for a linear source): patchStatistics.ts `robustSigma`, whose constants the shader
+ *   gets as defines (Rousseeuw & Croux 1993: 1.4826·MAD estimates σ for a normal; Bennett 1948 for
+ *   the quantisation floor).
  *
  * References
  * - Rousseeuw, P. J. & Croux, C. (1993). Alternatives to the median absolute deviation. JASA 88(424).
+ * - Bennett, W. R. (1948). Spectra of quantized signals. Bell System Technical Journal 27(3).
  * - Blum, M., Floyd, R. W., Pratt, V., Rivest, R. L. & Tarjan, R. E. (1973). Time bounds for
  *   selection. JCSS 7(4) — selection needs no sort; here by counting, which a GPU does in parallel.
  */
 import { defineShader, type ShaderSource } from '../shaderProgram.js';
 import { UNIT } from '../gpuLayout.js';
 import { FULLSCREEN_VERTEX_GLSL, LUMINANCE_GLSL, PARAMS_GLSL } from './commonGlsl.js';
+import { MAD_TO_SIGMA, MIN_RELATIVE_SIGMA, MIN_SIGMA_CODE_STEPS } from '../../radiometry/patchStatistics.js';
 
 const SEARCH_GLSL = /* glsl */ `
 ${PARAMS_GLSL}
@@ -188,6 +192,13 @@ ${SEARCH_GLSL}
 uniform sampler2D uBlockValue;
 #ifdef MAD
 uniform float uRobustClipSigmas;
+// Δ(L), one code step of 8-bit sRGB at linear level L: the IEC 61966-2-1 decode's slope there
+// over 255 (quantisation.ts, srgb.ts srgbDecodeSlopeAtLinear).
+float srgb8CodeStepLinear(float linear) {
+  float level = clamp(linear, 0.0, 1.0);
+  float slope = level <= 0.0031308 ? 1.0 / 12.92 : (2.4 / 1.055) * pow(level, 1.4 / 2.4);
+  return slope / 255.0;
+}
 #endif
 out vec4 outResult;
 void main() {
@@ -212,7 +223,10 @@ void main() {
   float lower = mod(n, 2.0) == 1.0 || rank - interval.z >= 1.0 ? upper : s.z;
   float value = n > 0.0 ? 0.5 * (lower + upper) : 0.0;
 #ifdef MAD
-  float sigma = max(max(1.4826 * value, 0.01 * abs(median)), 1e-12);
+  // An 8-bit sRGB source is quantised (quantisation.ts); a linear one (a float texture, or an
+  // SRGB8_ALPHA8 texture the GPU decodes) has no code step the sampler knows of, as on the CPU.
+  float codeStep = paramAt(PARAM_SOURCE).x > 0.5 ? 0.0 : srgb8CodeStepLinear(median);
+  float sigma = max(max(max(MAD_TO_SIGMA * value, MIN_RELATIVE_SIGMA * abs(median)), MIN_SIGMA_CODE_STEPS * codeStep), 1e-12);
   outResult = vec4(median, value, uRobustClipSigmas * sigma, 0.0);
 #else
   outResult = vec4(value, 0.0, 0.0, 0.0);
@@ -235,7 +249,7 @@ const UNIFORMS = {
 } as const;
 
 function variant(name: string, fragmentShader: string, quantity: 'MEDIAN' | 'MAD', first: boolean): ShaderSource {
-  const defines: Record<string, number> = { [quantity]: 1 };
+  const defines: Record<string, number> = { [quantity]: 1, MAD_TO_SIGMA, MIN_RELATIVE_SIGMA, MIN_SIGMA_CODE_STEPS };
   if (first) defines['FIRST'] = 1;
   const uniforms = quantity === 'MAD' ? { ...UNIFORMS, uRobustClipSigmas: { type: 'float' as const, value: 3 } } : UNIFORMS;
   return defineShader({ name: `lumbra.rank.${name}.${quantity.toLowerCase()}${first ? '.first' : ''}`, uniforms, vertexShader: FULLSCREEN_VERTEX_GLSL, fragmentShader, defines });

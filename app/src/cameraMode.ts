@@ -316,7 +316,7 @@ export class CameraMode implements AppMode, RecordableMode {
     this.calibrating = null;
     this.position = solarPosition({ timeMs: this.nowMs(), ...this.location }, this.position);
     const result = this.calibration.finish(hit, this.position);
-    if (result.status === 'ok') {
+    if (result.status === 'ok' && result.worldYawDeg !== null) {
       this.worldYawDeg = result.worldYawDeg;
       this.calibrated = true;
       this.lastSunMs = -Infinity;

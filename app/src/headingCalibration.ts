@@ -10,7 +10,7 @@ export class HeadingCalibration {
   private readonly foot: Vec3 = [0, 0, 0];
   private hasFoot = false;
   /** The last result (reused). */
-  readonly result: ShadowHeading = { status: 'invalid-input', worldYawDeg: Number.NaN, shadowLengthM: 0, uncertaintyDeg: Number.NaN, reason: 'not calibrated' };
+  readonly result: ShadowHeading = { status: 'invalid-input', worldYawDeg: null, shadowLengthM: 0, uncertaintyDeg: null, reason: 'not calibrated' };
 
   setFoot(pointWorld: Readonly<Vec3>): void {
     this.foot[0] = pointWorld[0];
@@ -22,7 +22,7 @@ export class HeadingCalibration {
   /** The yaw from the foot, this tip and the sun now; status 'invalid-input' if no foot was tapped. */
   finish(tipWorld: Readonly<Vec3>, sun: SolarPosition): ShadowHeading {
     if (!this.hasFoot) {
-      Object.assign(this.result, { status: 'invalid-input', worldYawDeg: Number.NaN, reason: 'tap the foot first' });
+      Object.assign(this.result, { status: 'invalid-input', worldYawDeg: null, uncertaintyDeg: null, reason: 'tap the foot first' });
       return this.result;
     }
     this.hasFoot = false;

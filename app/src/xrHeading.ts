@@ -51,7 +51,7 @@ export class XrHeading {
     if (role === 'foot') return this.calibration.setFoot(pointWorld);
     this.position = solarPosition({ timeMs: this.nowUtcMs(), ...this.location }, this.position);
     const result = this.calibration.finish(pointWorld, this.position);
-    if (result.status === 'ok') this.setYaw(result.worldYawDeg, 'shadow-tip', `shadow tip: ${result.reason}`);
+    if (result.status === 'ok' && result.worldYawDeg !== null) this.setYaw(result.worldYawDeg, 'shadow-tip', `shadow tip: ${result.reason}`);
     else this.state.headingReason = `heading calibration failed (${result.status}): ${result.reason}; the heading is unchanged`;
   }
 

@@ -39,12 +39,12 @@ export type ShadowHeadingStatus = 'ok' | 'sun-below-horizon' | 'shadow-too-short
 
 export interface ShadowHeading {
   status: ShadowHeadingStatus;
-  /** The world's yaw ψ, degrees in [0, 360); NaN unless status is 'ok'. */
-  worldYawDeg: number;
+  /** The world's yaw ψ, degrees in [0, 360); null unless status is 'ok'. */
+  worldYawDeg: number | null;
   /** Horizontal length of the shadow, metres (0 when the input is invalid). */
   shadowLengthM: number;
-  /** The most ψ is off by for the tap error given, asin(2e / L), degrees; NaN unless 'ok'. */
-  uncertaintyDeg: number;
+  /** The most ψ is off by for the tap error given, asin(2e / L), degrees; null unless 'ok'. */
+  uncertaintyDeg: number | null;
   /** A sentence: what was found, or why there is no heading. */
   reason: string;
 }
@@ -64,9 +64,9 @@ export interface ShadowHeadingInput {
 
 /** ψ from a shadow (see the module's comment). Never throws; bad input gives a typed status. */
 export function worldYawFromShadow(input: ShadowHeadingInput, target?: ShadowHeading): ShadowHeading {
-  const out = target ?? { status: 'invalid-input', worldYawDeg: Number.NaN, shadowLengthM: 0, uncertaintyDeg: Number.NaN, reason: '' };
-  out.worldYawDeg = Number.NaN;
-  out.uncertaintyDeg = Number.NaN;
+  const out: ShadowHeading = target ?? { status: 'invalid-input', worldYawDeg: null, shadowLengthM: 0, uncertaintyDeg: null, reason: '' };
+  out.worldYawDeg = null;
+  out.uncertaintyDeg = null;
   out.shadowLengthM = 0;
   const { footWorld: f, tipWorld: t, sunAzimuthDeg, sunZenithDeg } = input;
   const tapErrorM = input.tapErrorM ?? DEFAULT_TAP_ERROR_M;
@@ -92,10 +92,12 @@ export function worldYawFromShadow(input: ShadowHeadingInput, target?: ShadowHea
   }
   // World azimuth of foot → tip: from −z towards +x (true azimuth's convention, in world axes).
   const shadowAzimuthWorldDeg = Math.atan2(dx, -dz) * RAD_TO_DEG;
-  out.worldYawDeg = wrapDeg360(shadowAzimuthWorldDeg - (sunAzimuthDeg + 180));
-  out.uncertaintyDeg = Math.asin(Math.min(1, (2 * tapErrorM) / length)) * RAD_TO_DEG;
+  const worldYawDeg = wrapDeg360(shadowAzimuthWorldDeg - (sunAzimuthDeg + 180));
+  const uncertaintyDeg = Math.asin(Math.min(1, (2 * tapErrorM) / length)) * RAD_TO_DEG;
+  out.worldYawDeg = worldYawDeg;
+  out.uncertaintyDeg = uncertaintyDeg;
   out.status = 'ok';
-  out.reason = `shadow ${length.toFixed(2)} m long: world yaw ${out.worldYawDeg.toFixed(1)}° ± ${out.uncertaintyDeg.toFixed(1)}°`;
+  out.reason = `shadow ${length.toFixed(2)} m long: world yaw ${worldYawDeg.toFixed(1)}° ± ${uncertaintyDeg.toFixed(1)}°`;
   return out;
 }
 

@@ -58,7 +58,7 @@ describe('worldYawFromShadow', () => {
           fc.pre(Math.hypot(tip[0] - foot[0], tip[2] - foot[2]) >= MIN_SHADOW_LENGTH_M);
           const result = worldYawFromShadow({ footWorld: foot, tipWorld: tip, sunAzimuthDeg, sunZenithDeg });
           expect(result.status).toBe('ok');
-          expect(angleDiffDeg(result.worldYawDeg, yawDeg)).toBeLessThan(1e-8);
+          expect(angleDiffDeg(result.worldYawDeg!, yawDeg)).toBeLessThan(1e-8);
           expect(result.worldYawDeg).toBeGreaterThanOrEqual(0);
           expect(result.worldYawDeg).toBeLessThan(360);
           // Shadow length h·tan θ (analytic).
@@ -87,11 +87,11 @@ describe('worldYawFromShadow', () => {
       tapErrorM: e,
     });
     expect(result.status).toBe('ok');
-    const off = angleDiffDeg(result.worldYawDeg, yawDeg);
+    const off = angleDiffDeg(result.worldYawDeg!, yawDeg);
     // The worst case reaches the bound: off by atan(2e / L) for the true length L = tan 60°, which
     // is asin(2e / L') for the measured length L' = √(L² + 4e²).
     expect(Math.abs(off - Math.atan((2 * e) / length) / DEG)).toBeLessThan(1e-9);
-    expect(Math.abs(off - result.uncertaintyDeg)).toBeLessThan(1e-9);
+    expect(Math.abs(off - result.uncertaintyDeg!)).toBeLessThan(1e-9);
   });
 
   it('gives the sample recording’s world yaw from its own ground-truth sun', () => {
@@ -105,13 +105,14 @@ describe('worldYawFromShadow', () => {
     const result = worldYawFromShadow({ footWorld: foot, tipWorld: tip, sunAzimuthDeg: frame.ground_truth.sun_azimuth_deg, sunZenithDeg: frame.ground_truth.sun_apparent_zenith_deg });
     expect(result.status).toBe('ok');
     // The generator's vector and azimuth are printed to 9 decimals.
-    expect(angleDiffDeg(result.worldYawDeg, manifest.world_yaw_deg)).toBeLessThan(1e-5);
+    expect(angleDiffDeg(result.worldYawDeg!, manifest.world_yaw_deg)).toBeLessThan(1e-5);
   });
 
-  it('says why, with a typed status and no NaN thrown, when there is no heading', () => {
+  it('says why, with a typed status and no number (null, not NaN), when there is no heading', () => {
     const below = worldYawFromShadow({ footWorld: [0, 0, 0], tipWorld: [1, 0, 0], sunAzimuthDeg: 180, sunZenithDeg: 92 });
     expect(below.status).toBe('sun-below-horizon');
-    expect(Number.isNaN(below.worldYawDeg)).toBe(true);
+    expect(below.worldYawDeg).toBeNull();
+    expect(below.uncertaintyDeg).toBeNull();
     expect(below.reason).toMatch(/below the horizon/);
     const same = worldYawFromShadow({ footWorld: [0.5, 0, 0.5], tipWorld: [0.51, 0.2, 0.5], sunAzimuthDeg: 180, sunZenithDeg: 30 });
     expect(same.status).toBe('shadow-too-short');
@@ -124,7 +125,7 @@ describe('worldYawFromShadow', () => {
     ] as const) {
       const result = worldYawFromShadow({ ...bad, footWorld: [...bad.footWorld], tipWorld: [...bad.tipWorld] });
       expect(result.status).toBe('invalid-input');
-      expect(Number.isNaN(result.worldYawDeg)).toBe(true);
+      expect(result.worldYawDeg).toBeNull();
       expect(result.reason).not.toBe('');
     }
   });

@@ -4,6 +4,7 @@
  * at `/app/index.html`, and reading the page's `window.lumbra` (app/src/lumbraApi.ts).
  */
 import type { Page } from 'playwright-core';
+import { expect } from 'vitest';
 import pngjs from 'pngjs';
 import type { LumbraEstimate, LumbraPageApi } from '../../app/src/lumbraApi.js';
 
@@ -58,4 +59,18 @@ export async function animationFrames(page: Page, n: number): Promise<void> {
   await page.evaluate(async (count) => {
     for (let i = 0; i < count; i++) await new Promise((r) => requestAnimationFrame(r));
   }, n);
+}
+
+/**
+ * After a bad file was refused: playback of what was playing goes on (new estimates arrive), no
+ * script from the file ran (`window.__pwned` is what hostile test files try to set), the message
+ * box holds text only, no element from the file reached the page, and the page threw nothing.
+ */
+export async function expectPlaybackGoesOnUntouched(page: Page, pageErrors: readonly string[]): Promise<void> {
+  const before = await page.evaluate(() => window.lumbra!.estimate.count);
+  await waitForApi(page, `api.mode === 'playback' && api.estimate.count > ${before}`, 30_000);
+  expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
+  expect(await page.evaluate(() => document.querySelector('#message')!.children.length)).toBe(0);
+  expect(await page.evaluate(() => document.querySelectorAll('img, script:not([type="module"]), b').length)).toBe(0);
+  expect(pageErrors).toEqual([]);
 }

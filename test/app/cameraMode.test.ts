@@ -6,32 +6,14 @@
  * 4.275/1.35 = 3.17 in green. Then the heading calibration's two taps (an object's foot, its
  * shadow's tip) on the assumed ground must turn lumbra's sun to lie opposite the shadow.
  */
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
-import { chromium, type Browser } from 'playwright-core';
+import type { Browser } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { projectPatch, parseRecordingJson, type RecordingManifest } from '../../src/index.js';
-import { CHROMIUM_ARGS, CHROMIUM_PATH, REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
-import { readPngRgba8 } from '../gpu/gpuTestTools.js';
+import { startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
 import { APP_VIEWPORT, appPath, readEstimate, waitForApi } from './appHarness.js';
-import { y4mFromRgba } from './y4m.js';
-
-const FIXTURE = join(REPO_ROOT, 'test/fixtures/recordings/tiny');
-
-function fixtureManifest(): RecordingManifest {
-  const parsed = parseRecordingJson(readFileSync(join(FIXTURE, 'recording.json'), 'utf8'), 'recording.json');
-  if (!parsed.ok) throw new Error('the tiny fixture does not validate');
-  return parsed.manifest;
-}
-
-/** The centroid of a patch's projected outline in frame 0, pixels. */
-function patchCentrePx(manifest: RecordingManifest, id: string): [number, number] {
-  const patch = manifest.patches.find((p) => p.id === id)!;
-  const polygon = projectPatch(patch, manifest.frames[0]!).polygonPx;
-  const n = polygon.length;
-  return [polygon.reduce((s, p) => s + p[0], 0) / n, polygon.reduce((s, p) => s + p[1], 0) / n];
-}
+import { launchWithFakeCamera, patchCentrePx, tinyFixtureManifest } from './fakeCamera.js';
 
 describe('camera mode (fake camera, y4m clip)', () => {
   let harness: BrowserHarness;
@@ -40,14 +22,8 @@ describe('camera mode (fake camera, y4m clip)', () => {
 
   beforeAll(async () => {
     dir = mkdtempSync(join(tmpdir(), 'lumbra-camera-'));
-    const png = readPngRgba8(join(FIXTURE, 'frames/000.png'));
-    const clip = join(dir, 'fixture.y4m');
-    writeFileSync(clip, y4mFromRgba(png.width, png.height, png.data, 30));
     harness = await startBrowserHarness();
-    browser = await chromium.launch({
-      executablePath: CHROMIUM_PATH,
-      args: [...CHROMIUM_ARGS, '--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${clip}`],
-    });
+    browser = await launchWithFakeCamera(dir);
   }, 180_000);
 
   afterAll(async () => {
@@ -57,7 +33,7 @@ describe('camera mode (fake camera, y4m clip)', () => {
   });
 
   it('taps a lit and a shadow patch and estimates, then takes the heading from a shadow', async () => {
-    const manifest = fixtureManifest();
+    const manifest = tinyFixtureManifest();
     const { width, height } = manifest.frames[0]!.camera.intrinsics;
     const context = await browser.newContext({ viewport: APP_VIEWPORT, deviceScaleFactor: 1 });
     const page = await context.newPage();

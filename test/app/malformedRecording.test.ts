@@ -9,7 +9,7 @@ import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
-import { APP_VIEWPORT, appPath, waitForApi } from './appHarness.js';
+import { APP_VIEWPORT, appPath, expectPlaybackGoesOnUntouched, waitForApi } from './appHarness.js';
 
 const HOSTILE = '<img src=x onerror="window.__pwned=1"><script>window.__pwned=2</script>';
 
@@ -57,29 +57,19 @@ describe('a malformed recording', () => {
     return page.evaluate(() => window.lumbra!.message());
   }
 
-  async function expectStillPlaying(): Promise<void> {
-    const before = await page.evaluate(() => window.lumbra!.estimate.count);
-    await waitForApi(page, `api.mode === 'playback' && api.estimate.count > ${before}`, 30_000);
-    expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
-    // The message box holds one text node: nothing from the file became an element.
-    expect(await page.evaluate(() => document.querySelector('#message')!.children.length)).toBe(0);
-    expect(await page.evaluate(() => document.querySelectorAll('img, script:not([type="module"]), b').length)).toBe(0);
-    expect(errors).toEqual([]);
-  }
-
   it('names the file and the fields, shows the hostile text as text, and keeps playing', async () => {
     const message = await openFolder('hostile', hostileManifest());
     expect(message).toContain('This recording cannot be played');
     expect(message).toContain('hostile/recording.json');
     expect(message).toContain('world_from_camera');
     expect(message).toContain('patches[0].id');
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('reports where broken JSON breaks', async () => {
     const message = await openFolder('truncated', '{"format": "lumbra-recording", "version": 1, "frames": [');
     expect(message).toMatch(/truncated\/recording\.json.*line 1/s);
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('says when the folder has no recording.json', async () => {
@@ -88,6 +78,6 @@ describe('a malformed recording', () => {
     writeFileSync(join(folder, 'notes.txt'), HOSTILE);
     await page.locator('#open-recording').setInputFiles(folder);
     await waitForApi(page, "api.message().includes('no recording.json')", 20_000);
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 });

@@ -12,7 +12,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
 import { folderFiles, patchCentral, zipOf } from '../recording/zipFixtures.js';
-import { APP_VIEWPORT, appPath, waitForApi } from './appHarness.js';
+import { APP_VIEWPORT, appPath, expectPlaybackGoesOnUntouched, waitForApi } from './appHarness.js';
 
 const FIXTURE = join(REPO_ROOT, 'test/fixtures/recordings/tiny');
 const HOSTILE = '<img src=x onerror="window.__pwned=1"><script>window.__pwned=2</script>';
@@ -55,15 +55,6 @@ describe('zipped recordings in the app', () => {
     return page.evaluate(() => window.lumbra!.message());
   }
 
-  async function expectStillPlaying(): Promise<void> {
-    const before = await page.evaluate(() => window.lumbra!.estimate.count);
-    await waitForApi(page, `api.mode === 'playback' && api.estimate.count > ${before}`, 30_000);
-    expect(await page.evaluate(() => (window as unknown as { __pwned?: number }).__pwned)).toBeUndefined();
-    expect(await page.evaluate(() => document.querySelector('#message')!.children.length)).toBe(0);
-    expect(await page.evaluate(() => document.querySelectorAll('img, script:not([type="module"]), b').length)).toBe(0);
-    expect(errors).toEqual([]);
-  }
-
   it('plays a good zip dropped on the page', async () => {
     // Its first two frames only, so that the page shows which recording plays ("frame i/2").
     const manifest = JSON.parse(readFileSync(join(FIXTURE, 'recording.json'), 'utf8'));
@@ -79,7 +70,7 @@ describe('zipped recordings in the app', () => {
     const message = await pick('escape.zip', zipOf({ ...files, '../../etc/cron.d/x': new Uint8Array([1]) }));
     expect(message).toContain('This recording cannot be played');
     expect(message).toMatch(/escape\.zip: "\.\.\/\.\.\/etc\/cron\.d\/x": unsafe entry name: .*climbs out/);
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('refuses a frame entry that declares more than the frame limit', async () => {
@@ -89,7 +80,7 @@ describe('zipped recordings in the app', () => {
     const message = await pick('oversize.zip', patched);
     // The central directory check sees the entry run past the archive; either way the entry is named.
     expect(message).toMatch(/oversize\.zip: "tiny\/frames\/001\.png": (\(frames\[1\]\.image\) declares|overlaps the next entry)/);
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('refuses a frame entry over the limit even when its bytes are all there (deflated zeros)', async () => {
@@ -98,19 +89,19 @@ describe('zipped recordings in the app', () => {
     input['tiny/frames/001.png'] = [new Uint8Array(FRAME_LIMIT_BYTES + 1), { level: 9 }];
     const message = await pick('large.zip', zipSync(input));
     expect(message).toContain(`large.zip: "tiny/frames/001.png": (frames[1].image) declares ${FRAME_LIMIT_BYTES + 1} bytes; expected at most ${FRAME_LIMIT_BYTES}`);
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('refuses a manifest that inflates past its declared size (a bomb)', async () => {
     const message = await pick('bomb.zip', patchCentral(zipOf(files), 'tiny/recording.json', 'size', 64));
     expect(message).toContain('bomb.zip: "tiny/recording.json": inflates to more than the 64 bytes it declares');
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('refuses what is not a zip', async () => {
     const message = await pick('page.zip', new TextEncoder().encode(`<html><body>${HOSTILE}</body></html>`));
     expect(message).toContain('page.zip: is not a ZIP archive');
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 
   it('refuses a zip whose manifest is malformed, naming the entry and the fields, as text', async () => {
@@ -121,6 +112,6 @@ describe('zipped recordings in the app', () => {
     const message = await pick('malformed.zip', zipOf({ ...files, 'tiny/recording.json': new TextEncoder().encode(JSON.stringify(manifest)) }));
     expect(message).toContain('malformed.zip/tiny/recording.json: patches[0].id');
     expect(message).toContain('malformed.zip/tiny/recording.json: frames[1].camera.world_from_camera');
-    await expectStillPlaying();
+    await expectPlaybackGoesOnUntouched(page, errors);
   });
 });

@@ -8,37 +8,24 @@
  * plays it back. Truth (scripts/make-fixture-recording.ts): E⊥sun/E⊥sky = 4.5/1.125, 4.275/1.35,
  * 3.825/1.8 in R, G, B.
  */
-import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parse } from 'csv-parse/sync';
-import { chromium, type Browser, type Page } from 'playwright-core';
+import type { Browser, Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { decodeImageBytes } from '../../src/node/decodeImage.js';
 import { readRecording } from '../../src/node/recordingFiles.js';
-import { parseRecordingJson, parseUtcTimeMs, projectPatch, rigidTransformProblem, type RecordingManifest } from '../../src/index.js';
-import { CHROMIUM_ARGS, CHROMIUM_PATH, REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
+import { parseUtcTimeMs, rigidTransformProblem } from '../../src/index.js';
+import { startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
 import { lumbra } from '../cli/cliHarness.js';
-import { readPngRgba8 } from '../gpu/gpuTestTools.js';
 import { APP_VIEWPORT, appPath, readEstimate, waitForApi } from './appHarness.js';
-import { y4mFromRgba } from './y4m.js';
+import { launchWithFakeCamera, patchCentrePx, tinyFixtureManifest } from './fakeCamera.js';
 
-const FIXTURE = join(REPO_ROOT, 'test/fixtures/recordings/tiny');
 /** The fixture's truth, frame 0: E⊥sun / E⊥sky per channel. */
 const TRUE_RATIO = [4.5 / 1.125, 4.275 / 1.35, 3.825 / 1.8];
 /** What camera mode assumes (docs/app.md): 1.4 m up, 45° down without a tilt sensor, 65° horizontal field of view. */
 const ASSUMED = { heightM: 1.4, pitchDownDeg: 45, horizontalFovDeg: 65 };
-
-function fixtureManifest(): RecordingManifest {
-  const parsed = parseRecordingJson(readFileSync(join(FIXTURE, 'recording.json'), 'utf8'), 'recording.json');
-  if (!parsed.ok) throw new Error('the tiny fixture does not validate');
-  return parsed.manifest;
-}
-
-function patchCentrePx(manifest: RecordingManifest, id: string): [number, number] {
-  const polygon = projectPatch(manifest.patches.find((p) => p.id === id)!, manifest.frames[0]!).polygonPx;
-  return [polygon.reduce((s, p) => s + p[0], 0) / polygon.length, polygon.reduce((s, p) => s + p[1], 0) / polygon.length];
-}
 
 describe('recording a camera-mode session', () => {
   let harness: BrowserHarness;
@@ -46,20 +33,14 @@ describe('recording a camera-mode session', () => {
   let dir: string;
   let page: Page;
   let zipFile: string;
-  const fixture = fixtureManifest();
+  const fixture = tinyFixtureManifest();
   const startIso = fixture.frames[0]!.time_utc as string;
   const errors: string[] = [];
 
   beforeAll(async () => {
     dir = mkdtempSync(join(tmpdir(), 'lumbra-record-'));
-    const png = readPngRgba8(join(FIXTURE, 'frames/000.png'));
-    const clip = join(dir, 'fixture.y4m');
-    writeFileSync(clip, y4mFromRgba(png.width, png.height, png.data, 30));
     harness = await startBrowserHarness();
-    browser = await chromium.launch({
-      executablePath: CHROMIUM_PATH,
-      args: [...CHROMIUM_ARGS, '--use-fake-ui-for-media-stream', '--use-fake-device-for-media-stream', `--use-file-for-fake-video-capture=${clip}`],
-    });
+    browser = await launchWithFakeCamera(dir);
     const context = await browser.newContext({ viewport: APP_VIEWPORT, deviceScaleFactor: 1, acceptDownloads: true });
     page = await context.newPage();
     page.on('pageerror', (error) => errors.push(error.message));

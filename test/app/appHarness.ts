@@ -3,12 +3,32 @@
  * Vite on the repository root + Debian's chromium, WebGL2 on SwiftShader) opening the demo page
  * at `/app/index.html`, and reading the page's `window.lumbra` (app/src/lumbraApi.ts).
  */
+import { readFileSync } from 'node:fs';
+import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { expect } from 'vitest';
+import { parseRecordingJson, type RecordingManifest, type Vec3 } from '../../src/index.js';
+import { REPO_ROOT } from '../browser/harness.js';
 import pngjs from 'pngjs';
 import type { LumbraEstimate, LumbraPageApi } from '../../app/src/lumbraApi.js';
 
 export type { LumbraEstimate };
+
+/** The bundled sample recording (Mitsuba renders with per-frame ground truth: bench/scenes). */
+export const SAMPLE_DIR = join(REPO_ROOT, 'examples/sample-recording');
+
+export function sampleManifest(): RecordingManifest {
+  const parsed = parseRecordingJson(readFileSync(join(SAMPLE_DIR, 'recording.json'), 'utf8'), 'recording.json');
+  if (!parsed.ok) throw new Error('the sample recording does not validate');
+  return parsed.manifest;
+}
+
+/** The centre of a recording's disc patch, world metres. */
+export function discCentreWorld(manifest: RecordingManifest, id: string): Vec3 {
+  const shape = manifest.patches.find((p) => p.id === id)!.shape;
+  if (shape.type !== 'disc') throw new Error('disc patches expected');
+  return [...shape.center];
+}
 
 /** The viewport of every app test: small, so software rendering on two shared cores keeps up. */
 export const APP_VIEWPORT = Object.freeze({ width: 480, height: 320 });

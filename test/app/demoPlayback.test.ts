@@ -25,26 +25,17 @@
  * - Under the cloud, fainter: the core's ratio at least 0.2 higher than in the sun, and under half
  *   as many pixels darkened by more than 70 %.
  */
-import { readFileSync } from 'node:fs';
-import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { frameTimeMs, parseRecordingJson, type RecordingManifest } from '../../src/index.js';
-import { REPO_ROOT, srgb8ToLinear, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
-import { animationFrames, APP_VIEWPORT, appPath, canvasPixels, collectEstimates, collectedEstimates, readEstimate, waitForApi, type LumbraEstimate } from './appHarness.js';
+import { frameTimeMs, type RecordingManifest } from '../../src/index.js';
+import { srgb8ToLinear, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
+import { animationFrames, APP_VIEWPORT, appPath, canvasPixels, collectedEstimates, collectEstimates, type LumbraEstimate, readEstimate, sampleManifest, waitForApi } from './appHarness.js';
 
-const SAMPLE = join(REPO_ROOT, 'examples/sample-recording');
 // bench/scenes/lumbra_scenes/sample.py: the cloud covers the sun from 3.0 s to 6.6 s, 0.6 s edges.
 const CLOUD_START_S = 3.0;
 const CLOUD_END_S = 6.6;
 const CLOUD_EDGE_S = 0.6;
 const SETTLE_S = 0.5;
-
-function sampleManifest(): RecordingManifest {
-  const parsed = parseRecordingJson(readFileSync(join(SAMPLE, 'recording.json'), 'utf8'), 'recording.json');
-  if (!parsed.ok) throw new Error('the sample recording does not validate');
-  return parsed.manifest;
-}
 
 const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
 

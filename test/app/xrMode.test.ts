@@ -28,33 +28,23 @@ import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { magneticDeclination, parseRecordingJson, type RecordingManifest } from '../../src/index.js';
-import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
+import { magneticDeclination } from '../../src/index.js';
+import { startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
 import jpeg from 'jpeg-js';
-import { animationFrames, appPath, canvasPixels, collectEstimates, collectedEstimates, waitForApi } from './appHarness.js';
+import { animationFrames, appPath, canvasPixels, collectedEstimates, collectEstimates, discCentreWorld, SAMPLE_DIR, sampleManifest, waitForApi } from './appHarness.js';
 import type { LumbraXrState } from '../../app/src/xrState.js';
-import { bundleEmulator, emulationProgress, endSession, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xr/xrHarness.js';
+import { bundleEmulator, emulationProgress, endSessionAndExpectFreed, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xr/xrHarness.js';
 
-const SAMPLE = join(REPO_ROOT, 'examples/sample-recording');
+const SAMPLE = SAMPLE_DIR;
 const CLOUD_START_S = 3.0;
 const CLOUD_END_S = 6.6;
 const CLOUD_EDGE_S = 0.6;
 const SETTLE_S = 0.5;
 const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
 
-function sampleManifest(): RecordingManifest {
-  const parsed = parseRecordingJson(readFileSync(join(SAMPLE, 'recording.json'), 'utf8'), 'recording.json');
-  if (!parsed.ok) throw new Error('the sample recording does not validate');
-  return parsed.manifest;
-}
-
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
-const centre = (id: string): [number, number, number] => {
-  const shape = manifest.patches.find((p) => p.id === id)!.shape;
-  if (shape.type !== 'disc') throw new Error('disc patches expected');
-  return [...shape.center];
-};
+const centre = (id: string): [number, number, number] => discCentreWorld(manifest, id);
 const OBJECT_AT: [number, number, number] = [0.3, 0, -2.954]; // the recording's app.virtual_object_world
 const query = { sky: '8', time: frame0.time_utc as string, lat: String(manifest.location.latitude_deg), lon: String(manifest.location.longitude_deg) };
 const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
@@ -135,16 +125,9 @@ describe('AR mode under WebXR emulation', () => {
     expect(placed.status).toBe('no-camera-pixels');
     expect(placed.cameraFrames).toBe(0);
     expect(placed.reason).toMatch(/no camera pixels/);
-    await expect.poll(() => page.locator('#xr-status').textContent(), { timeout: 10_000 }).toMatch(/no camera pixels/);
+    await expect.poll(() => page.locator('#xr-status').textContent(), { timeout: 30_000 }).toMatch(/no camera pixels/);
     expect(await page.evaluate(() => window.lumbra!.estimate.count)).toBe(0);
-    await endSession(page);
-    await waitForApi(page, "api.mode === 'playback' && api.xr === null && api.frame > 3", 60_000);
-    await animationFrames(page, 8);
-    const after = await page.evaluate(() => window.lumbra!.stats());
-    // Reticle, outlines and the rest freed; programs are a cache (the decode variant may stay).
-    expect(after.geometries).toBe(before.geometries);
-    expect(after.textures).toBe(before.textures);
-    expect(errors).toEqual([]);
+    await endSessionAndExpectFreed(page, before, errors); // reticle, outlines and the rest freed
     await context.close();
   }, 300_000);
 
@@ -169,7 +152,7 @@ describe('AR mode under WebXR emulation', () => {
       expect(Math.abs(light.primaryDirectionWorld[c]! - sunWorld[c]! / sunNorm)).toBeLessThan(1e-6);
       expect(Math.abs(light.ambientIrradianceUp[c]! / truthSky[c]! - 1)).toBeLessThan(1e-4); // R&H's constants, 6 digits
     }
-    await expect.poll(() => page.locator('#xr-status').textContent(), { timeout: 10_000 }).toMatch(/browser light: primary .* 0\.0° from lumbra's sun/);
+    await expect.poll(() => page.locator('#xr-status').textContent(), { timeout: 30_000 }).toMatch(/browser light: primary .* 0\.0° from lumbra's sun/);
 
     // Compass 15° off: magnetic = true + 15° − declination; W3C alpha = 360° − heading (β 60°, γ 0).
     const forward = [-frame0.camera.world_from_camera[8]!, -frame0.camera.world_from_camera[10]!];
@@ -253,13 +236,7 @@ describe('AR mode under WebXR emulation', () => {
     expect(covered).toBeGreaterThan(40);
     expect(worst).toBeLessThan(0.15);
 
-    await endSession(page);
-    await waitForApi(page, "api.mode === 'playback' && api.xr === null && api.frame > 3", 60_000);
-    await animationFrames(page, 8);
-    const after = await page.evaluate(() => window.lumbra!.stats());
-    expect(after.geometries).toBe(before.geometries);
-    expect(after.textures).toBe(before.textures);
-    expect(errors).toEqual([]);
+    await endSessionAndExpectFreed(page, before, errors);
     await context.close();
   }, 480_000);
 });

@@ -19,13 +19,13 @@ import jpeg from 'jpeg-js';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { readRecording } from '../../src/node/recordingFiles.js';
-import { parseRecordingJson, parseUtcTimeMs, type RecordingManifest } from '../../src/index.js';
-import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
+import { parseUtcTimeMs } from '../../src/index.js';
+import { startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
 import { lumbra } from '../cli/cliHarness.js';
-import { animationFrames, appPath, waitForApi } from './appHarness.js';
+import { animationFrames, appPath, discCentreWorld, SAMPLE_DIR, sampleManifest, waitForApi } from './appHarness.js';
 import { bundleEmulator, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xr/xrHarness.js';
 
-const SAMPLE = join(REPO_ROOT, 'examples/sample-recording');
+const SAMPLE = SAMPLE_DIR;
 const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
 const CLOUD_START_S = 3.0;
 const OBJECT_AT: [number, number, number] = [0.3, 0, -2.954];
@@ -37,21 +37,11 @@ const PIXEL_STEP = 5;
  */
 const ANCHOR_SHIFT_M = [0.01, 0, -0.01];
 
-function sampleManifest(): RecordingManifest {
-  const parsed = parseRecordingJson(readFileSync(join(SAMPLE, 'recording.json'), 'utf8'), 'recording.json');
-  if (!parsed.ok) throw new Error('the sample recording does not validate');
-  return parsed.manifest;
-}
-
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
 const t0 = Date.parse(frame0.time_utc as string);
 const query = { sky: '8', time: frame0.time_utc as string, lat: String(manifest.location.latitude_deg), lon: String(manifest.location.longitude_deg) };
-const centre = (id: string): [number, number, number] => {
-  const shape = manifest.patches.find((p) => p.id === id)!.shape;
-  if (shape.type !== 'disc') throw new Error('disc patches expected');
-  return [...shape.center];
-};
+const centre = (id: string): [number, number, number] => discCentreWorld(manifest, id);
 
 const sampleCache = new Map<number, Uint8Array>();
 function sampleRgba(index: number): Uint8Array {
@@ -104,11 +94,12 @@ describe('recording an AR session under WebXR emulation', () => {
   it('without camera access: the Record button is disabled and says there are no camera pixels', async () => {
     const { context, page, errors } = await openEmulatedApp(harness, emulator.path, { cameraAccess: false, lightEstimation: null, recordingUrl: '/examples/sample-recording/' }, appPath(query), VIEWPORT);
     await enterAr(page);
-    await waitForApi(page, "api.xr.status === 'no-camera-pixels'", 10_000);
+    await waitForApi(page, "api.xr.status === 'no-camera-pixels'", 30_000);
     for (const point of [centre('paving-lit'), centre('paving-shadow')]) await tapAt(page, point);
     await waitForApi(page, 'api.xr.placed.length === 2', 30_000);
     const record = page.locator('#record');
-    await expect.poll(() => record.getAttribute('title'), { timeout: 5000 }).toMatch(/^No camera pixels to record/);
+    // Waits are generous (the page renders in software on two shared cores); the conditions are exact.
+    await expect.poll(() => record.getAttribute('title'), { timeout: 30_000 }).toMatch(/^No camera pixels to record/);
     expect(await record.isVisible()).toBe(true);
     expect(await record.isDisabled()).toBe(true);
     expect(errors).toEqual([]);
@@ -120,7 +111,8 @@ describe('recording an AR session under WebXR emulation', () => {
     await enterAr(page);
     await waitForApi(page, 'api.xr.cameraFrames > 2', 60_000);
     const record = page.locator('#record');
-    await expect.poll(() => record.getAttribute('title'), { timeout: 5000 }).toMatch(/^Tap a sunlit and a shadowed patch/);
+    // Waits are generous (the page renders in software on two shared cores); the conditions are exact.
+    await expect.poll(() => record.getAttribute('title'), { timeout: 30_000 }).toMatch(/^Tap a sunlit and a shadowed patch/);
     expect(await record.isDisabled()).toBe(true);
     // The heading from a 0.5 m pole's shadow under the recording's sun (as xrMode.test.ts).
     const sunWorld = frame0.sun_direction_world!;
@@ -128,15 +120,15 @@ describe('recording an AR session under WebXR emulation', () => {
     const t = 0.5 / sunWorld[1]!;
     await tapAt(page, OBJECT_AT);
     await tapAt(page, [OBJECT_AT[0] - t * sunWorld[0]!, 0, OBJECT_AT[2] - t * sunWorld[2]!]);
-    await waitForApi(page, "api.xr.headingSource === 'shadow-tip'", 10_000);
+    await waitForApi(page, "api.xr.headingSource === 'shadow-tip'", 30_000);
     for (const point of [centre('paving-lit'), centre('paving-shadow'), OBJECT_AT]) await tapAt(page, point);
     await waitForApi(page, "api.xr.placed.length === 3 && api.xr.placed.every((p) => p.anchor === 'anchored')", 30_000);
-    await page.waitForFunction(() => !(document.getElementById('record') as HTMLButtonElement).disabled, undefined, { timeout: 10_000 });
+    await page.waitForFunction(() => !(document.getElementById('record') as HTMLButtonElement).disabled, undefined, { timeout: 30_000 });
     await playRecording(page);
     // Clicked as an event: IWER's emulated passthrough (its own layer holding the canvas) covers
     // the page here, where a phone's DOM overlay would be on top.
     await record.dispatchEvent('click');
-    await waitForApi(page, "document.getElementById('record').textContent.startsWith('Stop')", 10_000);
+    await waitForApi(page, "document.getElementById('record').textContent.startsWith('Stop')", 30_000);
     expect(await shiftAnchors(page, ANCHOR_SHIFT_M)).toBe(3);
     await animationFrames(page, 2);
     await page.waitForFunction(() => /^Stop · [3-9] s/.test(document.getElementById('record')!.textContent ?? ''), undefined, { timeout: 60_000, polling: 100 });

@@ -9,9 +9,11 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { BrowserContext, Page } from 'playwright-core';
 import { build } from 'vite';
+import { expect } from 'vitest';
 import type { BrowserHarness } from '../../browser/harness.js';
 import { REPO_ROOT } from '../../browser/harness.js';
 import type { XrEmulationOptions } from './emulator.js';
+import { animationFrames, waitForApi } from '../appHarness.js';
 
 /** Bundles the emulator; returns the script's path and a cleanup. */
 export async function bundleEmulator(): Promise<{ path: string; remove: () => void }> {
@@ -88,4 +90,19 @@ export async function emulationProgress(page: Page): Promise<{ index: number; fr
 /** Ends the session the way the phone's back gesture does (the session's own `end`). */
 export async function endSession(page: Page): Promise<void> {
   await page.evaluate(() => (window as unknown as { __xrEmulation: EmulationApi }).__xrEmulation.device.activeSession?.end());
+}
+
+/**
+ * Ends the session, waits for the sample to play again, and checks that the AR mode freed what it
+ * made: three.js's live geometries and textures back to `before` (programs are a cache: the
+ * camera-decode variant may stay), and nothing thrown in the page.
+ */
+export async function endSessionAndExpectFreed(page: Page, before: { geometries: number; textures: number }, pageErrors: readonly string[]): Promise<void> {
+  await endSession(page);
+  await waitForApi(page, "api.mode === 'playback' && api.xr === null && api.frame > 3", 60_000);
+  await animationFrames(page, 8);
+  const after = await page.evaluate(() => window.lumbra!.stats());
+  expect(after.geometries).toBe(before.geometries);
+  expect(after.textures).toBe(before.textures);
+  expect(pageErrors).toEqual([]);
 }

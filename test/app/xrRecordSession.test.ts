@@ -76,6 +76,8 @@ describe('recording an AR session under WebXR emulation', () => {
   let emulator: { path: string; remove: () => void };
   let dir: string;
   let zipFile: string;
+  /** The page's message after saving: '' or the dropped-frames notice. */
+  let savedNotice = '';
   /** The sample frame each recorded frame shows (by its pixels). */
   let matched: number[] = [];
 
@@ -138,7 +140,10 @@ describe('recording an AR session under WebXR emulation', () => {
     expect(saved.suggestedFilename()).toBe('lumbra-20260621-103000.zip');
     zipFile = join(dir, saved.suggestedFilename());
     await saved.saveAs(zipFile);
-    expect(await page.evaluate(() => window.lumbra!.message())).toBe('');
+    // Nothing to say, unless the encoder was busy when a frame came (software rendering on two
+    // shared cores): then the page says how many frames it dropped, and the file records the same.
+    savedNotice = await page.evaluate(() => window.lumbra!.message());
+    if (savedNotice !== '') expect(savedNotice).toMatch(/^Saved lumbra-20260621-103000\.zip: \d+ frames \(\d+ dropped: \d+ found the encoder busy, 0 failed to encode, 0 changed size\)\.$/);
     expect(errors).toEqual([]);
     await context.close();
   }, 300_000);
@@ -151,6 +156,8 @@ describe('recording an AR session under WebXR emulation', () => {
     console.log(`AR recording: ${frames.length} frames over ${((times.at(-1)! - times[0]!) / 1000).toFixed(2)} s; app: ${JSON.stringify(m.app)}`);
     expect(m.version).toBe(1);
     expect(m.image_patches).toBeUndefined();
+    const noticedDrops = /\((\d+) dropped/.exec(savedNotice);
+    expect(Number(m.app?.['frames_dropped'] ?? 0)).toBe(noticedDrops ? Number(noticedDrops[1]) : 0);
     expect(m.app).toMatchObject({ name: 'lumbra-app', mode: 'xr', reference_space: 'local-floor', location_source: 'url', heading_source: expect.stringMatching(/^the shadow-tip calibration/), frame_rate_limit_hz: 10 });
     expect(m.location).toEqual({ latitude_deg: manifest.location.latitude_deg, longitude_deg: manifest.location.longitude_deg, elevation_m: 0 });
     // lumbra's SPA against the generator's sun: the calibrated yaw within 0.1° of the sample's.

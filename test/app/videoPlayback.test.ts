@@ -80,6 +80,18 @@ async function makeVideo(page: Page): Promise<{ webm: string; frames: { timeS: n
       video.playbackRate = 0.25; // slow enough for a callback per frame on a busy machine
       void video.play();
     });
+    // Under load, the marker read at a callback can already be the next frame's. Check each frame
+    // a second, independent way — paused, seeked to its time, read once the seek has completed and
+    // a frame has been presented — and keep only frames whose two readings agree, so the manifest
+    // never labels a frame with another's picture.
+    video.pause();
+    for (const [timeS, level] of [...frames]) {
+      const presented = new Promise<void>((r) => video.requestVideoFrameCallback(() => r()));
+      const seeked = new Promise<void>((r) => video.addEventListener('seeked', () => r(), { once: true }));
+      video.currentTime = timeS + 0.0005;
+      await Promise.race([Promise.all([seeked, presented]), new Promise((r) => setTimeout(r, 2000))]);
+      if (Math.abs(marker() - level) > 15) frames.delete(timeS);
+    }
     video.remove();
     const bytes = new Uint8Array(await blob.arrayBuffer());
     let binary = '';

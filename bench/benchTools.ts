@@ -29,14 +29,3 @@ export function machineDescription(): string {
   return `${list[0]?.model.trim() ?? 'unknown CPU'} × ${list.length}, Node ${process.version}`;
 }
 
-/** A seeded PRNG (mulberry32) so every run times the same workload. */
-export function seededRandom(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}

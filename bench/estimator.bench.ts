@@ -15,7 +15,8 @@ import { measurementFromStatistics } from '../src/estimate/patchMeasurement.js';
 import type { LinearImage } from '../src/radiometry/linearImage.js';
 import { patchStatistics, rectPixelIndices } from '../src/radiometry/patchStatistics.js';
 import type { Rgb } from '../src/radiometry/rgb.js';
-import { machineDescription, medianMicrosecondsPerOp, seededRandom } from './benchTools.js';
+import { machineDescription, medianMicrosecondsPerOp } from './benchTools.js';
+import { seededRandom } from '../test/seededRandom.js';
 
 const PAIRS = 4;
 const PATCH = 32;

@@ -8,7 +8,8 @@ import { writeFileSync } from 'node:fs';
 import { pathToFileURL } from 'node:url';
 import { DaylightFilter, DEFAULT_DAYLIGHT_FILTER_OPTIONS } from '../src/estimate/daylightFilter.js';
 import type { Rgb } from '../src/radiometry/rgb.js';
-import { median, seededRandom } from './benchTools.js';
+import { median } from './benchTools.js';
+import { seededRandom } from '../test/seededRandom.js';
 
 const SUNNY = { sun: [3.0, 2.8, 2.4] as Rgb, sky: [0.6, 0.7, 0.9] as Rgb };
 const CLOUDY = { sun: [0.3, 0.28, 0.24] as Rgb, sky: [0.9, 0.95, 1.0] as Rgb };

@@ -32,7 +32,8 @@ import { SPA_ZA as NREL_SPA_ZA, getSpa } from 'nrel-spa';
 import { SPA_ZA as SOLAR_SPA_ZA, init as initSolarSpa, spa as solarSpa } from 'solar-spa';
 import { deltaTSecondsAt, solarPosition, solarPositionBatch } from '../src/solar/index.js';
 import { pvlibBatchInput, readPvlibRows, type PvlibRow } from '../test/reference/sunPositionsPvlib.js';
-import { median, seededRandom } from './benchTools.js';
+import { median } from './benchTools.js';
+import { seededRandom } from '../test/seededRandom.js';
 
 /** Benchmark options. */
 export interface SpaBenchOptions {

@@ -36,6 +36,7 @@ import type { Rgb } from '../src/radiometry/rgb.js';
 import { writeRecording, type RecordingFrameFile } from '../src/node/recordingFiles.js';
 import type { RecordingFrame, RecordingManifest, RecordingPatch } from '../src/recording/manifest.js';
 import { patchPolygonWorld, projectPatch, transformPoint } from '../src/recording/projection.js';
+import { seededRandom } from '../test/seededRandom.js';
 
 export const TINY_FIXTURE_DIR = 'test/fixtures/recordings/tiny';
 const WIDTH = 160, HEIGHT = 120, FOCAL_PX = 140;
@@ -50,17 +51,6 @@ const LATTICE_M = 0.04, LATTICE_N = 256;
 
 const round9 = (x: number): number => Math.round(x * 1e9) / 1e9 + 0; // + 0 turns −0 into 0
 const rad = (deg: number): number => (deg * Math.PI) / 180;
-
-/** mulberry32 (Tommy Ettinger, public domain): a tiny seeded PRNG, uniform in [0, 1). */
-function mulberry32(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = Math.imul(a ^ (a >>> 15), 1 | a);
-    t = (t + Math.imul(t ^ (t >>> 7), 61 | t)) ^ t;
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
 
 /** Bilinear value noise in [0, 1) on a periodic lattice, world x and z in metres. */
 function makeNoise(random: () => number): (x: number, z: number) => number {
@@ -188,7 +178,7 @@ export function makeTinyRecording(): { manifest: RecordingManifest; frames: Reco
     patches: [disc('lit-1', 'lit', [0.45, 0, -1.2]), disc('shadow-1', 'shadow', [0.06, 0, -2.03])],
     frames,
   };
-  const noise = makeNoise(mulberry32(SEED));
+  const noise = makeNoise(seededRandom(SEED));
   const albedo = (x: number, z: number, c: number): number => ALBEDO_MEAN * ALBEDO_TINT[c]! * (0.8 + 0.4 * noise(x, z));
   const rgbaFrames = frames.map((frame, f) => renderFrame(frame, sunDirection, sunByFrame[f]!, albedo));
   checkScene(manifest, sunDirection, rgbaFrames);

@@ -6,6 +6,7 @@ import { readFileSync } from 'node:fs';
 import pngjs from 'pngjs';
 import { afterAll, beforeAll } from 'vitest';
 import { startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
+import { seededRandom } from '../seededRandom.js';
 
 /** Runs scenario `name` of test/gpu/pages/gpuScenes.ts in `page`. */
 export async function runScenario<T>(page: Page, name: string, args: unknown): Promise<T> {
@@ -23,18 +24,6 @@ export function toBase64(bytes: Uint8Array): string {
 export function readPngRgba8(path: string): { width: number; height: number; data: Uint8Array } {
   const png = pngjs.PNG.sync.read(readFileSync(path));
   return { width: png.width, height: png.height, data: new Uint8Array(png.data.buffer, png.data.byteOffset, png.data.byteLength) };
-}
-
-/** A seeded PRNG (mulberry32), so every run draws the same frames. */
-export function seededRandom(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
 }
 
 export interface SyntheticRegion {

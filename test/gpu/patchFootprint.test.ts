@@ -10,17 +10,7 @@ import type { Vec3 } from '../../src/math/vec3.js';
 import type { PatchShape, RecordingCamera } from '../../src/recording/manifest.js';
 import { patchPolygonWorld, projectShape, rasterizePolygon } from '../../src/recording/projection.js';
 import { PatchFootprint } from '../../src/gpu/patchFootprint.js';
-
-function seeded(seed: number): () => number {
-  let a = seed >>> 0;
-  return () => {
-    a = (a + 0x6d2b79f5) >>> 0;
-    let t = a;
-    t = Math.imul(t ^ (t >>> 15), t | 1);
-    t ^= t + Math.imul(t ^ (t >>> 7), t | 61);
-    return ((t ^ (t >>> 14)) >>> 0) / 4294967296;
-  };
-}
+import { seededRandom } from '../seededRandom.js';
 
 /** A camera at `position` looking at `target` (y up), as a rigid column-major world_from_camera. */
 function lookAt(position: Vec3, target: Vec3, width: number, height: number, f: number): RecordingCamera {
@@ -58,7 +48,7 @@ function footprintIndices(fp: PatchFootprint, width: number): number[] {
 
 describe('PatchFootprint equals projectShape', () => {
   it('for 400 random cameras and patches: same status, pixel count and indices', () => {
-    const random = seeded(20240621);
+    const random = seededRandom(20240621);
     const statuses = new Map<string, number>();
     for (let trial = 0; trial < 400; trial++) {
       const width = 64 + Math.floor(random() * 200), height = 48 + Math.floor(random() * 150);

@@ -13,7 +13,8 @@ import { projectPatch, rasterizePolygon } from '../../src/recording/projection.j
 import type { RecordingManifest } from '../../src/recording/manifest.js';
 import type { SamplerPatch } from '../../src/gpu/samplerPatch.js';
 import type { SampleFramesArgs, SampleFramesResult } from './pages/gpuScenes.js';
-import { circlePolygon, readPngRgba8, runScenario, seededRandom, syntheticFrame, toBase64, type SyntheticRegion, gpuTestPage } from './gpuTestTools.js';
+import { circlePolygon, readPngRgba8, runScenario, syntheticFrame, toBase64, type SyntheticRegion, gpuTestPage } from './gpuTestTools.js';
+import { seededRandom } from '../seededRandom.js';
 import { readFileSync } from 'node:fs';
 
 const TOLERANCE = 1e-3;

@@ -15,7 +15,8 @@ import { rasterizePolygon, type PixelPoint } from '../../src/recording/projectio
 import type { SampleResult } from '../../src/gpu/sampleResult.js';
 import type { SamplerPatch } from '../../src/gpu/samplerPatch.js';
 import type { TrackingArgs } from './pages/pipelineScenes.js';
-import { circlePolygon, runScenario, seededRandom, toBase64, gpuTestPage } from './gpuTestTools.js';
+import { circlePolygon, runScenario, toBase64, gpuTestPage } from './gpuTestTools.js';
+import { seededRandom } from '../seededRandom.js';
 
 const SCENE_W = 480, SCENE_H = 360;
 const WIDTH = 320, HEIGHT = 240;

@@ -18,7 +18,8 @@ import { logLuminance, type RegionGraph } from './regionGraph.js';
 import { erodeClasses } from './regionMasks.js';
 import { consensusModes, type Consensus, type ShadowEdge } from './shadowEdges.js';
 import { shadowLabels } from './shadowLabels.js';
-import { segment, type LogImages, type Segmentation } from './segmentation.js';
+import { logImages, type LogImages } from './logImages.js';
+import { segment, type Segmentation } from './segmentation.js';
 import { combineMemberProposals, proposedRegion, type MemberProposal } from './ensemble.js';
 
 /**
@@ -82,68 +83,6 @@ export function empty(status: ProposalStatus, reason: string, analysis: Analysis
     analysis,
     consensusBeta: [0, 0, 0],
   };
-}
-
-/**
- * Log RGB and log luminance of the valid pixels, and a [1 2 1]² blur of the log RGB over valid
- * pixels only (for SLIC: it calms sensor noise and JPEG blocks without crossing invalid pixels).
- */
-function logImages(
-  a: AnalysisImage,
-  valid: Uint8Array,
-  floor: number,
-): { raw: Float32Array; logY: Float32Array; smooth: Float32Array } {
-  const { width, height, rgb } = a;
-  const n = width * height;
-  const raw = new Float32Array(n * 3);
-  const logY = new Float32Array(n);
-  for (let p = 0; p < n; p++) {
-    if (!valid[p]) continue;
-    const r = Math.max(rgb[p * 3]!, floor);
-    const g = Math.max(rgb[p * 3 + 1]!, floor);
-    const b = Math.max(rgb[p * 3 + 2]!, floor);
-    raw[p * 3] = Math.log(r);
-    raw[p * 3 + 1] = Math.log(g);
-    raw[p * 3 + 2] = Math.log(b);
-    logY[p] = Math.log(0.2126 * r + 0.7152 * g + 0.0722 * b); // Eq. 11 weights
-  }
-  // One [1 2 1] pass along x (stride 1) or y (stride width); a neighbour that is no measurement or
-  // beyond the image's edge drops out of the weights.
-  const blur = (src: Float32Array, alongX: boolean) => {
-    const out = new Float32Array(n * 3);
-    const stride = alongX ? 1 : width;
-    for (let y = 0, p = 0; y < height; y++) {
-      for (let x = 0; x < width; x++, p++) {
-        if (!valid[p]) continue;
-        const i = alongX ? x : y;
-        const limit = alongX ? width : height;
-        const o = p * 3;
-        let w = 2;
-        let r = 2 * src[o]!;
-        let g = 2 * src[o + 1]!;
-        let b = 2 * src[o + 2]!;
-        if (i > 0 && valid[p - stride]) {
-          const q = o - 3 * stride;
-          w++;
-          r += src[q]!;
-          g += src[q + 1]!;
-          b += src[q + 2]!;
-        }
-        if (i < limit - 1 && valid[p + stride]) {
-          const q = o + 3 * stride;
-          w++;
-          r += src[q]!;
-          g += src[q + 1]!;
-          b += src[q + 2]!;
-        }
-        out[o] = r / w;
-        out[o + 1] = g / w;
-        out[o + 2] = b / w;
-      }
-    }
-    return out;
-  };
-  return { raw, logY, smooth: blur(blur(raw, true), false) };
 }
 
 function distance3(a: ArrayLike<number>, ao: number, b: ArrayLike<number>, bo: number): number {
@@ -398,7 +337,7 @@ export function findPairs(
   for (let p = 0; p < n; p++) valid[p] = a.flag[p] === PIXEL_VALID && (!groundOnly || groundOnly[p]) ? 1 : 0;
   const logs = logImages(a, valid, opts.nearBlackLinear);
   const members = ENSEMBLE_SEED_OFFSETS.map((offset) =>
-    segment(logs, valid, width, height, offset, opts.analysisMaxSidePx),
+    segment(logs, width, height, offset, opts.analysisMaxSidePx),
   );
   // One pool of votes: each member's boundaries at 1/K of their weight, so the pooled weights are
   // on the scale of one segmentation's (the extent test below reads them as pixel counts).

@@ -48,46 +48,54 @@ export function erode(mask: Uint8Array, width: number, height: number, radiusPx:
  * Both erosions of a two-class labelling at once: `classOf` is 0 (no measurement), 1 or 2 per
  * pixel, and a pixel is kept (1) when every pixel within `radiusPx` (Chebyshev) has its class and
  * lies inside the image — the same as `erode` of its class's mask, in one pair of passes instead
- * of two. Rows first: the r pixels either side in the row must have the pixel's class; then
- * columns: the r pixels above and below must have passed the row test with the same class. Direct
- * comparisons rather than run lengths: the radius is small (2), and they need no branch per run.
+ * of two. Rows first: a run of one class keeps its pixels r or more from both of its ends; then
+ * columns, walked row by row with one run counter per column (a run of pixels that passed the
+ * row test with one class): a run 2r + 1 long keeps its pixel r rows up. `out` and `scratch`
+ * (classOf.length each) may be passed in to be reused; `out` is returned.
  */
 export function erodeClasses(
   classOf: Uint8Array,
   width: number,
   height: number,
   radiusPx: number,
+  out: Uint8Array = new Uint8Array(classOf.length),
+  scratch: Uint8Array = new Uint8Array(classOf.length),
 ): Uint8Array {
   const r = Math.round(radiusPx);
-  const out = new Uint8Array(classOf.length);
   if (r <= 0) {
     for (let p = 0; p < out.length; p++) out[p] = classOf[p] ? 1 : 0;
     return out;
   }
-  const tmp = new Uint8Array(classOf.length);
+  out.fill(0);
+  const rowPass = scratch;
+  rowPass.fill(0);
   for (let y = 0; y < height; y++) {
     const row = y * width;
-    for (let x = r; x < width - r; x++) {
-      const p = row + x;
-      const c = classOf[p]!;
-      if (c === 0) continue;
-      let same = 1;
-      for (let k = 1; k <= r && same; k++) same = classOf[p - k] === c && classOf[p + k] === c ? 1 : 0;
-      tmp[p] = same;
+    let x = 0;
+    while (x < width) {
+      const c = classOf[row + x]!;
+      let end = x + 1;
+      while (end < width && classOf[row + end] === c) end++;
+      if (c !== 0) for (let k = x + r; k < end - r; k++) rowPass[row + k] = 1;
+      x = end;
     }
   }
-  const w = width;
-  for (let y = r; y < height - r; y++) {
-    for (let x = 0, p = y * width; x < width; x++, p++) {
-      if (!tmp[p]) continue;
-      const c = classOf[p]!;
-      let same = 1;
-      for (let k = 1; k <= r && same; k++) {
-        const a = p - k * w;
-        const b = p + k * w;
-        same = tmp[a] && tmp[b] && classOf[a] === c && classOf[b] === c ? 1 : 0;
+  const runLength = new Int32Array(width);
+  const runClass = new Uint8Array(width);
+  const span = 2 * r + 1;
+  for (let y = 0, p = 0; y < height; y++) {
+    for (let x = 0; x < width; x++, p++) {
+      if (!rowPass[p]) {
+        runLength[x] = 0;
+        continue;
       }
-      out[p] = same;
+      const c = classOf[p]!;
+      if (runLength[x]! > 0 && runClass[x] === c) runLength[x] = runLength[x]! + 1;
+      else {
+        runLength[x] = 1;
+        runClass[x] = c;
+      }
+      if (runLength[x]! >= span) out[p - r * width] = 1;
     }
   }
   return out;

@@ -7,6 +7,7 @@
 import { regionGraph, type RegionGraph } from './regionGraph.js';
 import { mergeRegions } from './regionMerge.js';
 import { shadowLikeEdges, type ShadowEdge } from './shadowEdges.js';
+import type { LogImages } from './logImages.js';
 import { slicSuperpixels } from './superpixels.js';
 
 /** Superpixel seed spacing: the analysis image's long side / 32 (≈ 10 px at 320 px). */
@@ -27,15 +28,6 @@ const MERGE_STEP_LOG = 0.2;
 const MAX_PENUMBRA_PX = 5;
 /** Superpixels smaller than this take no part in the edge test (analysis pixels). */
 const MIN_EDGE_REGION_PX = 8;
-
-export interface LogImages {
-  /** Log RGB per valid pixel (3 per pixel). */
-  raw: Float32Array;
-  /** Log luminance per valid pixel. */
-  logY: Float32Array;
-  /** Log RGB blurred by [1 2 1]² over valid pixels (what SLIC clusters). */
-  smooth: Float32Array;
-}
 
 export interface Segmentation {
   /** Per analysis pixel its region, −1 for no measurement. */
@@ -69,23 +61,13 @@ function regionPixels(labels: Int32Array, count: number): { offsets: Int32Array;
  */
 export function segment(
   logs: LogImages,
-  valid: Uint8Array,
   width: number,
   height: number,
   seedOffset: readonly [number, number],
   analysisMaxSidePx: number,
 ): Segmentation {
   const grid = Math.max(4, Math.round(Math.max(width, height) / SUPERPIXELS_PER_LONG_SIDE));
-  const sp = slicSuperpixels(
-    logs.smooth,
-    valid,
-    width,
-    height,
-    grid,
-    SLIC_COMPACTNESS_LOG,
-    SLIC_ITERATIONS,
-    seedOffset,
-  );
+  const sp = slicSuperpixels(logs.slic, grid, SLIC_COMPACTNESS_LOG, SLIC_ITERATIONS, seedOffset);
   // The merge reads only the superpixels' means, sizes and adjacency: no texture needed.
   const spGraph = regionGraph(sp.labels, sp.count, logs.raw, width, height, logs.logY, false);
   const merged = mergeRegions(spGraph, sp.labels, MERGE_STEP_LOG);

@@ -225,14 +225,27 @@ export function consensusModes(
   const inv2h2 = 1 / (2 * bandwidthLog * bandwidthLog);
   // The kernel is cut at 3 bandwidths (e^−4.5 ≈ 1 %).
   const cut2 = 9 * bandwidthLog * bandwidthLog;
-  const density = (x: readonly number[]) => {
+  // The steps and weights in flat arrays: the mean shift reads them 24 × 20 times over.
+  const ne = edges.length;
+  const sr = new Float64Array(ne);
+  const sg = new Float64Array(ne);
+  const sb = new Float64Array(ne);
+  const wt = new Float64Array(ne);
+  for (let i = 0; i < ne; i++) {
+    const edge = edges[i]!;
+    sr[i] = edge.step[0];
+    sg[i] = edge.step[1];
+    sb[i] = edge.step[2];
+    wt[i] = edge.weight;
+  }
+  const density = (x0: number, x1: number, x2: number) => {
     let sum = 0;
-    for (const e of edges) {
-      const dr = e.step[0] - x[0]!;
-      const dg = e.step[1] - x[1]!;
-      const db = e.step[2] - x[2]!;
+    for (let i = 0; i < ne; i++) {
+      const dr = sr[i]! - x0;
+      const dg = sg[i]! - x1;
+      const db = sb[i]! - x2;
       const r2 = dr * dr + dg * dg + db * db;
-      if (r2 <= cut2) sum += e.weight * Math.exp(-r2 * inv2h2);
+      if (r2 <= cut2) sum += wt[i]! * Math.exp(-r2 * inv2h2);
     }
     return sum;
   };
@@ -241,50 +254,55 @@ export function consensusModes(
   // already taken would climb to the same mode: the ensemble finds most boundaries once per
   // member, so without this the 24 would be 8 boundaries three times over.
   const seeds: ShadowEdge[] = [];
-  for (const e of [...edges].sort((p, q) => q.weight - p.weight)) {
+  for (const edge of [...edges].sort((p, q) => q.weight - p.weight)) {
     if (seeds.length === 24) break;
     const near = seeds.some(
       (q) =>
-        Math.hypot(q.step[0] - e.step[0], q.step[1] - e.step[1], q.step[2] - e.step[2]) < 0.5 * bandwidthLog,
+        Math.hypot(q.step[0] - edge.step[0], q.step[1] - edge.step[1], q.step[2] - edge.step[2]) <
+        0.5 * bandwidthLog,
     );
-    if (!near) seeds.push(e);
+    if (!near) seeds.push(edge);
   }
   const modes: { step: [number, number, number]; density: number }[] = [];
   for (const seed of seeds) {
-    const x = [...seed.step];
+    let x0 = seed.step[0];
+    let x1 = seed.step[1];
+    let x2 = seed.step[2];
     for (let it = 0; it < 20; it++) {
       let sw = 0;
-      const acc = [0, 0, 0];
-      for (const e of edges) {
-        const dr = e.step[0] - x[0]!;
-        const dg = e.step[1] - x[1]!;
-        const db = e.step[2] - x[2]!;
+      let a0 = 0;
+      let a1 = 0;
+      let a2 = 0;
+      for (let i = 0; i < ne; i++) {
+        const dr = sr[i]! - x0;
+        const dg = sg[i]! - x1;
+        const db = sb[i]! - x2;
         const r2 = dr * dr + dg * dg + db * db;
         if (r2 > cut2) continue;
-        const w = e.weight * Math.exp(-r2 * inv2h2);
+        const w = wt[i]! * Math.exp(-r2 * inv2h2);
         sw += w;
-        acc[0] = acc[0]! + w * e.step[0];
-        acc[1] = acc[1]! + w * e.step[1];
-        acc[2] = acc[2]! + w * e.step[2];
+        a0 += w * sr[i]!;
+        a1 += w * sg[i]!;
+        a2 += w * sb[i]!;
       }
       if (!(sw > 0)) break;
-      const nx = [acc[0]! / sw, acc[1]! / sw, acc[2]! / sw];
-      const moved = Math.hypot(nx[0]! - x[0]!, nx[1]! - x[1]!, nx[2]! - x[2]!);
-      x[0] = nx[0]!;
-      x[1] = nx[1]!;
-      x[2] = nx[2]!;
+      const n0 = a0 / sw;
+      const n1 = a1 / sw;
+      const n2 = a2 / sw;
+      const moved = Math.hypot(n0 - x0, n1 - x1, n2 - x2);
+      x0 = n0;
+      x1 = n1;
+      x2 = n2;
       if (moved < 1e-4) break;
     }
-    const d = density(x);
-    const same = modes.find(
-      (m) => Math.hypot(m.step[0] - x[0]!, m.step[1] - x[1]!, m.step[2] - x[2]!) < bandwidthLog,
-    );
+    const d = density(x0, x1, x2);
+    const same = modes.find((m) => Math.hypot(m.step[0] - x0, m.step[1] - x1, m.step[2] - x2) < bandwidthLog);
     if (same) {
       if (d > same.density) {
         same.density = d;
-        same.step = [x[0]!, x[1]!, x[2]!];
+        same.step = [x0, x1, x2];
       }
-    } else modes.push({ step: [x[0]!, x[1]!, x[2]!], density: d });
+    } else modes.push({ step: [x0, x1, x2], density: d });
   }
   modes.sort((p, q) => q.density - p.density);
   let totalWeight = 0;

@@ -17,8 +17,76 @@ export interface Superpixels {
 }
 
 /**
+ * What every SLIC run on one image shares (findPairs.ts runs three, one per seed grid), computed
+ * once: the 2 × 2 lattice of the coarse sweeps as its own compact image, each sweep's starting
+ * distances (+∞ for a measurement, −∞ for none: no centre is nearer, so such a pixel keeps label −1
+ * without a validity test in the inner loop), and the scratch buffers the runs use one after the
+ * other.
+ */
+export interface SlicImage {
+  width: number;
+  height: number;
+  /** width × height × 3 log-linear values. */
+  logRgb: Float32Array;
+  bestStart: Float64Array;
+  /** The lattice: pixels (2i, 2j), ⌈width/2⌉ × ⌈height/2⌉. */
+  latticeWidth: number;
+  latticeHeight: number;
+  latticeRgb: Float32Array;
+  latticeBestStart: Float64Array;
+  best: Float64Array;
+  labels: Int32Array;
+  latticeBest: Float64Array;
+  latticeLabels: Int32Array;
+  stack: Int32Array;
+  stackX: Int32Array;
+  members: Int32Array;
+}
+
+/**
  * @param logRgb width × height × 3 log-linear values
  * @param valid  1 where the pixel is a measurement
+ */
+export function slicImage(logRgb: Float32Array, valid: Uint8Array, width: number, height: number): SlicImage {
+  const n = width * height;
+  const bestStart = new Float64Array(n);
+  for (let p = 0; p < n; p++) bestStart[p] = valid[p] ? Infinity : -Infinity;
+  const latticeWidth = (width + 1) >> 1;
+  const latticeHeight = (height + 1) >> 1;
+  const m = latticeWidth * latticeHeight;
+  const latticeRgb = new Float32Array(m * 3);
+  const latticeBestStart = new Float64Array(m);
+  for (let j = 0, q = 0; j < latticeHeight; j++) {
+    for (let i = 0; i < latticeWidth; i++, q++) {
+      const p = 2 * j * width + 2 * i;
+      latticeRgb[q * 3] = logRgb[p * 3]!;
+      latticeRgb[q * 3 + 1] = logRgb[p * 3 + 1]!;
+      latticeRgb[q * 3 + 2] = logRgb[p * 3 + 2]!;
+      latticeBestStart[q] = bestStart[p]!;
+    }
+  }
+  return {
+    width,
+    height,
+    logRgb,
+    bestStart,
+    latticeWidth,
+    latticeHeight,
+    latticeRgb,
+    latticeBestStart,
+    best: new Float64Array(n),
+    labels: new Int32Array(n),
+    latticeBest: new Float64Array(m),
+    latticeLabels: new Int32Array(m),
+    stack: new Int32Array(n),
+    stackX: new Int32Array(n),
+    members: new Int32Array(n),
+  };
+}
+
+/**
+ * @param image the image's log RGB and shared buffers (slicImage); runs on one image may not
+ *   overlap (they share its scratch), and the result owns none of it
  * @param gridPx S, the seed spacing in pixels
  * @param compactness m, log units per S of distance: how strongly position counts against colour
  * @param seedOffset the seed grid's phase, as fractions of the seed spacing in x and y (each in
@@ -26,16 +94,13 @@ export interface Superpixels {
  *   so no decision rests on where one grid happens to put its superpixel boundaries.
  */
 export function slicSuperpixels(
-  logRgb: Float32Array,
-  valid: Uint8Array,
-  width: number,
-  height: number,
+  image: SlicImage,
   gridPx: number,
   compactness: number,
   iterations: number,
   seedOffset: readonly [number, number] = [0, 0],
 ): Superpixels {
-  const n = width * height;
+  const { width, height, logRgb } = image;
   const gx = Math.max(1, Math.round(width / gridPx));
   const gy = Math.max(1, Math.round(height / gridPx));
   const stepX = width / gx;
@@ -57,120 +122,206 @@ export function slicSuperpixels(
       centre[c * 5 + 4] = logRgb[p * 3 + 2]!;
     }
   }
-  const labels = new Int32Array(n).fill(-1);
-  const best = new Float64Array(n);
-  // A pixel that is no measurement starts every sweep at −∞: no centre is nearer, so it keeps
-  // label −1 without a validity test in the inner loop.
-  const bestStart = new Float64Array(n);
-  for (let p = 0; p < n; p++) bestStart[p] = valid[p] ? Infinity : -Infinity;
   const spatial = (compactness * compactness) / (s * s);
   const sums = new Float64Array(k * 6);
   // Coarse to fine: every sweep but the last assigns and averages only the pixels of a 2 × 2
   // lattice (a quarter of them; a superpixel of S = 10 still holds ~25), which moves the centres
   // as the full sweep would up to sampling; the last sweep assigns every pixel to the centres so
   // found. Five sweeps then cost two full ones.
+  const { labels, best, latticeLabels, latticeBest } = image;
+  const { latticeWidth: lw, latticeHeight: lh } = image;
+  // A pixel no window reaches keeps the label it had: −1, or on the lattice the coarse sweeps'.
+  labels.fill(-1);
+  latticeLabels.fill(-1);
   for (let it = 0; it < iterations; it++) {
-    const last = it === iterations - 1;
-    const stride = last ? 1 : 2;
-    best.set(bestStart);
-    for (let c = 0; c < k; c++) {
-      const cx = centre[c * 5]!;
-      const cy = centre[c * 5 + 1]!;
-      const cr = centre[c * 5 + 2]!;
-      const cg = centre[c * 5 + 3]!;
-      const cb = centre[c * 5 + 4]!;
-      let x0 = Math.max(0, Math.floor(cx - s));
-      const x1 = Math.min(width - 1, Math.ceil(cx + s));
-      let y0 = Math.max(0, Math.floor(cy - s));
-      const y1 = Math.min(height - 1, Math.ceil(cy + s));
-      if (!last) {
-        x0 += x0 & 1;
-        y0 += y0 & 1;
-      }
-      for (let y = y0; y <= y1; y += stride) {
-        const dy = y - cy;
-        const dy2 = dy * dy;
-        for (let x = x0, p = y * width + x0, o = p * 3; x <= x1; x += stride, p += stride, o += 3 * stride) {
-          const dr = logRgb[o]! - cr;
-          const dg = logRgb[o + 1]! - cg;
-          const db = logRgb[o + 2]! - cb;
-          const dx = x - cx;
-          const d = dr * dr + dg * dg + db * db + (dx * dx + dy2) * spatial;
-          if (d < best[p]!) {
-            best[p] = d;
-            labels[p] = c;
-          }
+    if (it === iterations - 1) {
+      for (let j = 0; j < lh; j++)
+        for (let i = 0; i < lw; i++) labels[2 * j * width + 2 * i] = latticeLabels[j * lw + i]!;
+      best.set(image.bestStart);
+      assignSweep(logRgb, centre, k, width, height, 1, s, spatial, width, height, best, labels);
+      break; // the labels are final; the centres are not needed again
+    }
+    latticeBest.set(image.latticeBestStart);
+    assignSweep(
+      image.latticeRgb,
+      centre,
+      k,
+      lw,
+      lh,
+      2,
+      s,
+      spatial,
+      width,
+      height,
+      latticeBest,
+      latticeLabels,
+    );
+    updateCentres(image.latticeRgb, latticeLabels, lw, lh, k, sums, centre);
+  }
+  return relabelConnected(image, Math.max(4, Math.floor((s * s) / 8)));
+}
+
+/**
+ * One assignment sweep over the pixels (x, y) = (scale·i, scale·j) of a `columns` × `rows` image
+ * (scale 1: the analysis image; 2: its lattice): each pixel takes the centre of least
+ * D = d_colour² + d_xy²·m²/S² among those whose 2S window holds it; ties go to the lower centre.
+ * Its own function, so the engine optimises it whole rather than by on-stack replacement inside
+ * the loop over sweeps. A centre's spatial term alone bounds its D from below (d_colour² ≥ 0, and
+ * a float sum of numbers ≥ 0 is no less than any of them), so a pixel whose best D is already at
+ * most that term is skipped without its colour: the labels are exactly the full computation's.
+ */
+function assignSweep(
+  rgb: Float32Array,
+  centre: Float64Array,
+  k: number,
+  columns: number,
+  rows: number,
+  scale: number,
+  s: number,
+  spatial: number,
+  width: number,
+  height: number,
+  best: Float64Array,
+  labels: Int32Array,
+): void {
+  for (let c = 0; c < k; c++) {
+    const cx = centre[c * 5]!;
+    const cy = centre[c * 5 + 1]!;
+    const cr = centre[c * 5 + 2]!;
+    const cg = centre[c * 5 + 3]!;
+    const cb = centre[c * 5 + 4]!;
+    // The window in analysis pixels, then the lattice points inside it (the first even x and y
+    // at or after its start, as the strided sweep this replaces visited).
+    const x0 = Math.max(0, Math.floor(cx - s));
+    const x1 = Math.min(width - 1, Math.ceil(cx + s));
+    const y0 = Math.max(0, Math.floor(cy - s));
+    const y1 = Math.min(height - 1, Math.ceil(cy + s));
+    const i0 = Math.ceil(x0 / scale);
+    const i1 = Math.min(columns - 1, Math.floor(x1 / scale));
+    const j0 = Math.ceil(y0 / scale);
+    const j1 = Math.min(rows - 1, Math.floor(y1 / scale));
+    for (let j = j0; j <= j1; j++) {
+      const dy = j * scale - cy;
+      const dy2 = dy * dy;
+      for (let i = i0, p = j * columns + i0; i <= i1; i++, p++) {
+        const dx = i * scale - cx;
+        const ds = (dx * dx + dy2) * spatial;
+        const b = best[p]!;
+        if (ds >= b) continue;
+        const o = p * 3;
+        const dr = rgb[o]! - cr;
+        const dg = rgb[o + 1]! - cg;
+        const db = rgb[o + 2]! - cb;
+        const d = dr * dr + dg * dg + db * db + ds;
+        if (d < b) {
+          best[p] = d;
+          labels[p] = c;
         }
       }
     }
-    if (last) break; // the labels are final; the centres are not needed again
-    sums.fill(0);
-    for (let y = 0; y < height; y += stride) {
-      for (let x = 0, p = y * width; x < width; x += stride, p += stride) {
-        const c = labels[p]!;
-        if (c < 0) continue;
-        const o = c * 6;
-        sums[o] = sums[o]! + x;
-        sums[o + 1] = sums[o + 1]! + y;
-        sums[o + 2] = sums[o + 2]! + logRgb[p * 3]!;
-        sums[o + 3] = sums[o + 3]! + logRgb[p * 3 + 1]!;
-        sums[o + 4] = sums[o + 4]! + logRgb[p * 3 + 2]!;
-        sums[o + 5] = sums[o + 5]! + 1;
-      }
-    }
-    for (let c = 0; c < k; c++) {
-      const m = sums[c * 6 + 5]!;
-      if (m === 0) continue;
-      for (let q = 0; q < 5; q++) centre[c * 5 + q] = sums[c * 6 + q]! / m;
+  }
+}
+
+/** Moves every centre to the mean position and log RGB of its lattice pixels (x, y) = (2i, 2j). */
+function updateCentres(
+  rgb: Float32Array,
+  labels: Int32Array,
+  columns: number,
+  rows: number,
+  k: number,
+  sums: Float64Array,
+  centre: Float64Array,
+): void {
+  sums.fill(0);
+  for (let j = 0, p = 0; j < rows; j++) {
+    for (let i = 0; i < columns; i++, p++) {
+      const c = labels[p]!;
+      if (c < 0) continue;
+      const o = c * 6;
+      sums[o] = sums[o]! + 2 * i;
+      sums[o + 1] = sums[o + 1]! + 2 * j;
+      sums[o + 2] = sums[o + 2]! + rgb[p * 3]!;
+      sums[o + 3] = sums[o + 3]! + rgb[p * 3 + 1]!;
+      sums[o + 4] = sums[o + 4]! + rgb[p * 3 + 2]!;
+      sums[o + 5] = sums[o + 5]! + 1;
     }
   }
-  return relabelConnected(labels, width, height, Math.max(4, Math.floor((s * s) / 8)));
+  for (let c = 0; c < k; c++) {
+    const m = sums[c * 6 + 5]!;
+    if (m === 0) continue;
+    for (let q = 0; q < 5; q++) centre[c * 5 + q] = sums[c * 6 + q]! / m;
+  }
 }
 
 /**
  * Splits every label into its 4-connected pieces and merges pieces smaller than `minSize` into the
  * neighbouring piece met first, so each superpixel is one connected region of a useful size.
+ * A depth-first fill; the neighbours are visited in a fixed order (left, right, up, down), which
+ * decides which neighbouring piece a small piece joins (the one seen last). Unrolled, with each
+ * pixel's column kept on a second stack instead of a division: this runs for every pixel.
  */
-function relabelConnected(labels: Int32Array, width: number, height: number, minSize: number): Superpixels {
+function relabelConnected(image: SlicImage, minSize: number): Superpixels {
+  const { labels, width, height, stack, stackX, members } = image;
   const n = width * height;
   const out = new Int32Array(n).fill(-1);
-  const stack = new Int32Array(n);
-  const members = new Int32Array(n);
   let count = 0;
   for (let start = 0; start < n; start++) {
     const l = labels[start]!;
     if (l < 0 || out[start]! >= 0) continue;
-    let top = 0;
+    let top = 1;
     let size = 0;
-    stack[top++] = start;
+    stack[0] = start;
+    stackX[0] = start % width;
     out[start] = count;
     let adjacent = -1;
     while (top > 0) {
-      const p = stack[--top]!;
+      top--;
+      const p = stack[top]!;
+      const x = stackX[top]!;
       members[size++] = p;
-      const x = p % width;
-      for (let k = 0; k < 4; k++) {
-        const q =
-          k === 0
-            ? x > 0
-              ? p - 1
-              : -1
-            : k === 1
-              ? x < width - 1
-                ? p + 1
-                : -1
-              : k === 2
-                ? p - width
-                : p + width;
-        if (q < 0 || q >= n) continue;
+      if (x > 0) {
+        const q = p - 1;
+        const oq = out[q]!;
         if (labels[q] === l) {
-          if (out[q]! < 0) {
+          if (oq < 0) {
             out[q] = count;
-            stack[top++] = q;
+            stack[top] = q;
+            stackX[top++] = x - 1;
           }
-        } else if (out[q]! >= 0 && out[q] !== count) {
-          adjacent = out[q]!;
-        }
+        } else if (oq >= 0 && oq !== count) adjacent = oq;
+      }
+      if (x < width - 1) {
+        const q = p + 1;
+        const oq = out[q]!;
+        if (labels[q] === l) {
+          if (oq < 0) {
+            out[q] = count;
+            stack[top] = q;
+            stackX[top++] = x + 1;
+          }
+        } else if (oq >= 0 && oq !== count) adjacent = oq;
+      }
+      if (p >= width) {
+        const q = p - width;
+        const oq = out[q]!;
+        if (labels[q] === l) {
+          if (oq < 0) {
+            out[q] = count;
+            stack[top] = q;
+            stackX[top++] = x;
+          }
+        } else if (oq >= 0 && oq !== count) adjacent = oq;
+      }
+      if (p + width < n) {
+        const q = p + width;
+        const oq = out[q]!;
+        if (labels[q] === l) {
+          if (oq < 0) {
+            out[q] = count;
+            stack[top] = q;
+            stackX[top++] = x;
+          }
+        } else if (oq >= 0 && oq !== count) adjacent = oq;
       }
     }
     if (size < minSize && adjacent >= 0) {

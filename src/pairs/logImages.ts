@@ -1,0 +1,86 @@
+/**
+ * The log images every segmentation of the ensemble reads, computed once per analysis image:
+ * log RGB and log luminance of the valid pixels, a [1 2 1]² blur of the log RGB over valid pixels
+ * only (for SLIC: it calms sensor noise and JPEG blocks without crossing invalid pixels), and that
+ * blur prepared for SLIC (its lattice and buffers, superpixels.ts).
+ */
+import type { AnalysisImage } from './analysisImage.js';
+import { slicImage, type SlicImage } from './superpixels.js';
+
+export interface LogImages {
+  /** Log RGB per valid pixel (3 per pixel). */
+  raw: Float32Array;
+  /** Log luminance per valid pixel. */
+  logY: Float32Array;
+  /** Log RGB blurred by [1 2 1]² over valid pixels (what SLIC clusters). */
+  smooth: Float32Array;
+  /** `smooth` prepared for SLIC once for every member (superpixels.ts). */
+  slic: SlicImage;
+}
+
+/**
+ * One [1 2 1] pass along x (stride 1) or y (stride `width`) of `src` into `out`; a neighbour that
+ * is no measurement or beyond the image's edge drops out of the weights.
+ */
+function blur121(
+  src: Float32Array,
+  out: Float32Array,
+  valid: Uint8Array,
+  width: number,
+  height: number,
+  alongX: boolean,
+): void {
+  const stride = alongX ? 1 : width;
+  const limit = alongX ? width : height;
+  for (let y = 0, p = 0; y < height; y++) {
+    for (let x = 0; x < width; x++, p++) {
+      if (!valid[p]) continue;
+      const i = alongX ? x : y;
+      const o = p * 3;
+      let w = 2;
+      let r = 2 * src[o]!;
+      let g = 2 * src[o + 1]!;
+      let b = 2 * src[o + 2]!;
+      if (i > 0 && valid[p - stride]) {
+        const q = o - 3 * stride;
+        w++;
+        r += src[q]!;
+        g += src[q + 1]!;
+        b += src[q + 2]!;
+      }
+      if (i < limit - 1 && valid[p + stride]) {
+        const q = o + 3 * stride;
+        w++;
+        r += src[q]!;
+        g += src[q + 1]!;
+        b += src[q + 2]!;
+      }
+      out[o] = r / w;
+      out[o + 1] = g / w;
+      out[o + 2] = b / w;
+    }
+  }
+}
+
+/** @param floor the linear level below which values are raised to it before the log */
+export function logImages(a: AnalysisImage, valid: Uint8Array, floor: number): LogImages {
+  const { width, height, rgb } = a;
+  const n = width * height;
+  const raw = new Float32Array(n * 3);
+  const logY = new Float32Array(n);
+  for (let p = 0; p < n; p++) {
+    if (!valid[p]) continue;
+    const r = Math.max(rgb[p * 3]!, floor);
+    const g = Math.max(rgb[p * 3 + 1]!, floor);
+    const b = Math.max(rgb[p * 3 + 2]!, floor);
+    raw[p * 3] = Math.log(r);
+    raw[p * 3 + 1] = Math.log(g);
+    raw[p * 3 + 2] = Math.log(b);
+    logY[p] = Math.log(0.2126 * r + 0.7152 * g + 0.0722 * b); // Eq. 11 weights
+  }
+  const alongX = new Float32Array(n * 3);
+  blur121(raw, alongX, valid, width, height, true);
+  const smooth = new Float32Array(n * 3);
+  blur121(alongX, smooth, valid, width, height, false);
+  return { raw, logY, smooth, slic: slicImage(smooth, valid, width, height) };
+}

@@ -57,6 +57,15 @@ export function makeAnalysisImage(
           const pr = data[o]!;
           const pg = data[o + 1]!;
           const pb = data[o + 2]!;
+          // The common case first: below the clip level and above −∞ is finite and unclipped
+          // (NaN fails every comparison); anything else is sorted out by the tests after it.
+          if (pr < clip && pg < clip && pb < clip && pr > -Infinity && pg > -Infinity && pb > -Infinity) {
+            r += pr;
+            g += pg;
+            bl += pb;
+            n++;
+            continue;
+          }
           if (!(Number.isFinite(pr) && Number.isFinite(pg) && Number.isFinite(pb))) {
             f = PIXEL_NON_FINITE;
             break;

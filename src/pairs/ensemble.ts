@@ -72,7 +72,11 @@ export function proposedRegion(m: Measured, geometry: AnalysisGeometry): Propose
   };
 }
 
+/** Set bits of 0…7: the members are at most three (one bit each). */
+const POPCOUNT3 = Uint8Array.of(0, 1, 1, 2, 1, 2, 2, 3);
+
 function popcount(v: number): number {
+  if (v < 8) return POPCOUNT3[v]!;
   let c = 0;
   for (; v; v &= v - 1) c++;
   return c;
@@ -113,9 +117,13 @@ function add(cluster: Cluster, m: MemberProposal): void {
 /** The pixels at least `need` members agree on, ascending; all members' pixels when that is too few. */
 function agreed(bits: Uint8Array, union: readonly number[], need: number, minPx: number): Uint32Array {
   const pick = (k: number) => {
-    const out: number[] = [];
-    for (const p of union) if (popcount(bits[p]!) >= k) out.push(p);
-    return Uint32Array.from(out).sort();
+    const out = new Uint32Array(union.length);
+    let count = 0;
+    for (let i = 0; i < union.length; i++) {
+      const p = union[i]!;
+      if (popcount(bits[p]!) >= k) out[count++] = p;
+    }
+    return out.slice(0, count).sort();
   };
   const strict = pick(need);
   return strict.length >= minPx || need <= 1 ? strict : pick(1);

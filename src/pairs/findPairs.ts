@@ -16,6 +16,7 @@ import type {
 } from './proposal.js';
 import { logLuminance, type RegionGraph } from './regionGraph.js';
 import { erodeClasses } from './regionMasks.js';
+import { scratchU8 } from './scratchBuffers.js';
 import { consensusModes, type Consensus, type ShadowEdge } from './shadowEdges.js';
 import { shadowLabels } from './shadowLabels.js';
 import { logImages, type LogImages } from './logImages.js';
@@ -223,10 +224,11 @@ function memberProposals(
   const labels = shadowLabels(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation);
   // Per pixel: 2 shadow, 1 lit, 0 no measurement; the erosion of each class keeps pixels away
   // from the shadow's outline (penumbra), from invalid pixels and from the image's edge.
-  const classOf = new Uint8Array(n);
+  const classOf = scratchU8('member.classOf', n); // scratch: read only here (scratchBuffers.ts)
   let shadowPixels = 0;
   for (let p = 0; p < n; p++) {
     const l = seg.labels[p]!;
+    classOf[p] = 0;
     if (l < 0) continue;
     if (labels[l]) {
       classOf[p] = 2;
@@ -234,7 +236,14 @@ function memberProposals(
       shadowVotes[p] = shadowVotes[p]! + 1;
     } else classOf[p] = 1;
   }
-  const interior = erodeClasses(classOf, width, height, opts.erosionPx);
+  const interior = erodeClasses(
+    classOf,
+    width,
+    height,
+    opts.erosionPx,
+    scratchU8('member.interior', n),
+    scratchU8('member.erosionRows', n),
+  );
   const found = candidates(seg.graph, labels, supported, d);
   const area = (regions: readonly number[]) => regions.reduce((sum, r) => sum + seg.graph.size[r]!, 0);
   const interiorPixels = (regions: readonly number[], cls: number) => {

@@ -5,6 +5,7 @@
  * blur prepared for SLIC (its lattice and buffers, superpixels.ts).
  */
 import type { AnalysisImage } from './analysisImage.js';
+import { scratchF32 } from './scratchBuffers.js';
 import { slicImage, type SlicImage } from './superpixels.js';
 
 export interface LogImages {
@@ -34,7 +35,12 @@ function blur121(
   const limit = alongX ? width : height;
   for (let y = 0, p = 0; y < height; y++) {
     for (let x = 0; x < width; x++, p++) {
-      if (!valid[p]) continue;
+      if (!valid[p]) {
+        out[p * 3] = 0;
+        out[p * 3 + 1] = 0;
+        out[p * 3 + 2] = 0;
+        continue;
+      }
       const i = alongX ? x : y;
       const o = p * 3;
       let w = 2;
@@ -66,10 +72,17 @@ function blur121(
 export function logImages(a: AnalysisImage, valid: Uint8Array, floor: number): LogImages {
   const { width, height, rgb } = a;
   const n = width * height;
-  const raw = new Float32Array(n * 3);
-  const logY = new Float32Array(n);
+  // Scratch (scratchBuffers.ts): every value a reader sees is written below (0 where invalid).
+  const raw = scratchF32('log.raw', n * 3);
+  const logY = scratchF32('log.logY', n);
   for (let p = 0; p < n; p++) {
-    if (!valid[p]) continue;
+    if (!valid[p]) {
+      raw[p * 3] = 0;
+      raw[p * 3 + 1] = 0;
+      raw[p * 3 + 2] = 0;
+      logY[p] = 0;
+      continue;
+    }
     const r = Math.max(rgb[p * 3]!, floor);
     const g = Math.max(rgb[p * 3 + 1]!, floor);
     const b = Math.max(rgb[p * 3 + 2]!, floor);
@@ -78,9 +91,9 @@ export function logImages(a: AnalysisImage, valid: Uint8Array, floor: number): L
     raw[p * 3 + 2] = Math.log(b);
     logY[p] = Math.log(0.2126 * r + 0.7152 * g + 0.0722 * b); // Eq. 11 weights
   }
-  const alongX = new Float32Array(n * 3);
+  const alongX = scratchF32('log.alongX', n * 3);
   blur121(raw, alongX, valid, width, height, true);
-  const smooth = new Float32Array(n * 3);
+  const smooth = scratchF32('log.smooth', n * 3);
   blur121(alongX, smooth, valid, width, height, false);
   return { raw, logY, smooth, slic: slicImage(smooth, valid, width, height) };
 }

@@ -112,34 +112,58 @@ export function regionGraph(
   const sumY2In = new Float64Array(count);
   const adjacency = new PairCounter(8 * count);
   const n = width * height;
-  for (let y = 0, p = 0; y < height; y++) {
-    for (let x = 0; x < width; x++, p++) {
-      const l = labels[p]!;
-      if (l < 0) continue;
-      size[l] = size[l]! + 1;
-      sum[l * 3] = sum[l * 3]! + logRgb[p * 3]!;
-      sum[l * 3 + 1] = sum[l * 3 + 1]! + logRgb[p * 3 + 1]!;
-      sum[l * 3 + 2] = sum[l * 3 + 2]! + logRgb[p * 3 + 2]!;
-      const right = x + 1 < width ? labels[p + 1]! : -1;
-      if (right >= 0 && right !== l) adjacency.add(l < right ? l * count + right : right * count + l);
-      const down = p + width < n ? labels[p + width]! : -1;
-      if (down >= 0 && down !== l) adjacency.add(l < down ? l * count + down : down * count + l);
-      if (!withTexture) continue;
-      const ly = logY[p]!;
-      sumY[l] = sumY[l]! + ly;
-      sumY2[l] = sumY2[l]! + ly * ly;
-      if (
-        right === l &&
-        down === l &&
-        x > 0 &&
-        labels[p - 1] === l &&
-        p >= width &&
-        labels[p - width] === l
-      ) {
-        inner[l] = inner[l]! + 1;
-        sumYIn[l] = sumYIn[l]! + ly;
-        sumY2In[l] = sumY2In[l]! + ly * ly;
+  // Row by row in runs of one label: a run's sums stay in locals, taking the same additions in
+  // the same order as one pixel at a time (so the same bits), without a store and a reload per
+  // pixel. Inside a run the left and right neighbours are the run's own label.
+  for (let y = 0; y < height; y++) {
+    const row = y * width;
+    let x = 0;
+    while (x < width) {
+      const l = labels[row + x]!;
+      let end = x + 1;
+      while (end < width && labels[row + end] === l) end++;
+      if (l < 0) {
+        x = end;
+        continue;
       }
+      let s0 = sum[l * 3]!;
+      let s1 = sum[l * 3 + 1]!;
+      let s2 = sum[l * 3 + 2]!;
+      let sy = sumY[l]!;
+      let sy2 = sumY2[l]!;
+      let inCount = inner[l]!;
+      let syIn = sumYIn[l]!;
+      let sy2In = sumY2In[l]!;
+      for (let xx = x, p = row + x; xx < end; xx++, p++) {
+        s0 += logRgb[p * 3]!;
+        s1 += logRgb[p * 3 + 1]!;
+        s2 += logRgb[p * 3 + 2]!;
+        if (xx === end - 1 && end < width) {
+          const right = labels[p + 1]!;
+          if (right >= 0) adjacency.add(l < right ? l * count + right : right * count + l);
+        }
+        const down = p + width < n ? labels[p + width]! : -1;
+        if (down >= 0 && down !== l) adjacency.add(l < down ? l * count + down : down * count + l);
+        if (!withTexture) continue;
+        const ly = logY[p]!;
+        sy += ly;
+        sy2 += ly * ly;
+        if (xx > x && xx < end - 1 && down === l && p >= width && labels[p - width] === l) {
+          inCount++;
+          syIn += ly;
+          sy2In += ly * ly;
+        }
+      }
+      size[l] = size[l]! + (end - x);
+      sum[l * 3] = s0;
+      sum[l * 3 + 1] = s1;
+      sum[l * 3 + 2] = s2;
+      sumY[l] = sy;
+      sumY2[l] = sy2;
+      inner[l] = inCount;
+      sumYIn[l] = syIn;
+      sumY2In[l] = sy2In;
+      x = end;
     }
   }
   const meanLog = new Float64Array(count * 3);

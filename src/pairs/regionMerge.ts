@@ -44,11 +44,18 @@ export function mergeRegions(
     }
     return Math.sqrt(s);
   };
-  const order = Array.from(edgeA.keys())
-    .map((e) => ({ e, d: distance(edgeA[e]!, edgeB[e]!) }))
-    .sort((p, q) => p.d - q.d);
-  for (const { e, d } of order) {
-    if (d >= maxStepLog) break;
+  // The boundaries by increasing step, ties in index order (as a stable sort of them would).
+  const e0 = edgeA.length;
+  const step = new Float64Array(e0);
+  const order = new Int32Array(e0);
+  for (let e = 0; e < e0; e++) {
+    step[e] = distance(edgeA[e]!, edgeB[e]!);
+    order[e] = e;
+  }
+  order.sort((p, q) => step[p]! - step[q]! || p - q);
+  for (let k = 0; k < e0; k++) {
+    const e = order[k]!;
+    if (step[e]! >= maxStepLog) break;
     const a = find(edgeA[e]!);
     const b = find(edgeB[e]!);
     if (a === b || !(n[a]! > 0 && n[b]! > 0) || distance(a, b) >= maxStepLog) continue;
@@ -56,6 +63,10 @@ export function mergeRegions(
     n[a] = n[a]! + n[b]!;
     for (let c = 0; c < 3; c++) sum[a * 3 + c] = sum[a * 3 + c]! + sum[b * 3 + c]!;
   }
+  // New ids in the order the regions are first met in the image; each superpixel's root looked
+  // up once, not once per pixel.
+  const rootOf = new Int32Array(count);
+  for (let i = 0; i < count; i++) rootOf[i] = find(i);
   const newId = new Int32Array(count).fill(-1);
   let next = 0;
   const labels = new Int32Array(spLabels.length);
@@ -65,9 +76,13 @@ export function mergeRegions(
       labels[p] = -1;
       continue;
     }
-    const r = find(l);
-    if (newId[r]! < 0) newId[r] = next++;
-    labels[p] = newId[r]!;
+    const r = rootOf[l]!;
+    let id = newId[r]!;
+    if (id < 0) {
+      id = next++;
+      newId[r] = id;
+    }
+    labels[p] = id;
   }
   return { labels, count: next };
 }

@@ -41,7 +41,10 @@ export interface Segmentation {
 
 function regionPixels(labels: Int32Array, count: number): { offsets: Int32Array; pixels: Uint32Array } {
   const offsets = new Int32Array(count + 1);
-  for (const l of labels) if (l >= 0) offsets[l + 1] = offsets[l + 1]! + 1;
+  for (let p = 0; p < labels.length; p++) {
+    const l = labels[p]!;
+    if (l >= 0) offsets[l + 1] = offsets[l + 1]! + 1;
+  }
   for (let r = 0; r < count; r++) offsets[r + 1] = offsets[r + 1]! + offsets[r]!;
   const fill = offsets.slice(0, count);
   const pixels = new Uint32Array(offsets[count]!);

@@ -209,6 +209,20 @@ export interface Consensus {
 }
 
 /**
+ * Math.hypot(a, b, c) ≤ r (or < r with `strict`), decided from the plain sum of squares unless that
+ * lies within 1e-9 of r² (both are within a few ulp of the true value, so outside that band they
+ * agree): the same answer as Math.hypot, at a fraction of its cost.
+ */
+function hypotWithin(a: number, b: number, c: number, r: number, strict = false): boolean {
+  const s2 = a * a + b * b + c * c;
+  const r2 = r * r;
+  if (s2 < r2 * (1 - 1e-9)) return true;
+  if (s2 > r2 * (1 + 1e-9)) return false;
+  const h = Math.hypot(a, b, c);
+  return strict ? h < r : h <= r;
+}
+
+/**
  * The modes of the steps, densest first: weighted mean shift with a Gaussian kernel of
  * `bandwidthLog`, from the heaviest candidates. Modes closer than one bandwidth are one. All of
  * them are returned, not only the densest: when the densest β leads to no measurable pair (its
@@ -238,9 +252,34 @@ export function consensusModes(
     sb[i] = edge.step[2];
     wt[i] = edge.weight;
   }
-  const density = (x0: number, x1: number, x2: number) => {
-    let sum = 0;
+  // The edges that can fall inside the kernel's cut while the point stays within half a bandwidth
+  // of where the list was made (those within cut + a bandwidth of it), in index order: the sums
+  // over them are the sums over all edges, term for term, without a pass over every edge.
+  const near = new Int32Array(ne);
+  let nearCount = 0;
+  const reach2 = (3 * bandwidthLog + bandwidthLog) ** 2;
+  const stay2 = (0.5 * bandwidthLog) ** 2;
+  let n0 = NaN;
+  let n1 = NaN;
+  let n2 = NaN;
+  const nearTo = (x0: number, x1: number, x2: number) => {
+    if ((x0 - n0) ** 2 + (x1 - n1) ** 2 + (x2 - n2) ** 2 <= stay2) return;
+    n0 = x0;
+    n1 = x1;
+    n2 = x2;
+    nearCount = 0;
     for (let i = 0; i < ne; i++) {
+      const dr = sr[i]! - x0;
+      const dg = sg[i]! - x1;
+      const db = sb[i]! - x2;
+      if (dr * dr + dg * dg + db * db <= reach2) near[nearCount++] = i;
+    }
+  };
+  const density = (x0: number, x1: number, x2: number) => {
+    nearTo(x0, x1, x2);
+    let sum = 0;
+    for (let k = 0; k < nearCount; k++) {
+      const i = near[k]!;
       const dr = sr[i]! - x0;
       const dg = sg[i]! - x1;
       const db = sb[i]! - x2;
@@ -256,12 +295,16 @@ export function consensusModes(
   const seeds: ShadowEdge[] = [];
   for (const edge of [...edges].sort((p, q) => q.weight - p.weight)) {
     if (seeds.length === 24) break;
-    const near = seeds.some(
-      (q) =>
-        Math.hypot(q.step[0] - edge.step[0], q.step[1] - edge.step[1], q.step[2] - edge.step[2]) <
+    const close = seeds.some((q) =>
+      hypotWithin(
+        q.step[0] - edge.step[0],
+        q.step[1] - edge.step[1],
+        q.step[2] - edge.step[2],
         0.5 * bandwidthLog,
+        true,
+      ),
     );
-    if (!near) seeds.push(edge);
+    if (!close) seeds.push(edge);
   }
   const modes: { step: [number, number, number]; density: number }[] = [];
   for (const seed of seeds) {
@@ -269,11 +312,13 @@ export function consensusModes(
     let x1 = seed.step[1];
     let x2 = seed.step[2];
     for (let it = 0; it < 20; it++) {
+      nearTo(x0, x1, x2);
       let sw = 0;
       let a0 = 0;
       let a1 = 0;
       let a2 = 0;
-      for (let i = 0; i < ne; i++) {
+      for (let k = 0; k < nearCount; k++) {
+        const i = near[k]!;
         const dr = sr[i]! - x0;
         const dg = sg[i]! - x1;
         const db = sb[i]! - x2;
@@ -286,17 +331,19 @@ export function consensusModes(
         a2 += w * sb[i]!;
       }
       if (!(sw > 0)) break;
-      const n0 = a0 / sw;
-      const n1 = a1 / sw;
-      const n2 = a2 / sw;
-      const moved = Math.hypot(n0 - x0, n1 - x1, n2 - x2);
-      x0 = n0;
-      x1 = n1;
-      x2 = n2;
+      const m0 = a0 / sw;
+      const m1 = a1 / sw;
+      const m2 = a2 / sw;
+      const moved = Math.hypot(m0 - x0, m1 - x1, m2 - x2);
+      x0 = m0;
+      x1 = m1;
+      x2 = m2;
       if (moved < 1e-4) break;
     }
     const d = density(x0, x1, x2);
-    const same = modes.find((m) => Math.hypot(m.step[0] - x0, m.step[1] - x1, m.step[2] - x2) < bandwidthLog);
+    const same = modes.find((m) =>
+      hypotWithin(m.step[0] - x0, m.step[1] - x1, m.step[2] - x2, bandwidthLog, true),
+    );
     if (same) {
       if (d > same.density) {
         same.density = d;
@@ -309,9 +356,9 @@ export function consensusModes(
   for (const e of edges) totalWeight += e.weight;
   return modes.slice(0, maxModes).map(({ step, density: dens }) => {
     let supportWeight = 0;
-    for (const e of edges) {
-      if (Math.hypot(e.step[0] - step[0], e.step[1] - step[1], e.step[2] - step[2]) <= supportRadiusLog)
-        supportWeight += e.weight;
+    for (let i = 0; i < ne; i++) {
+      if (hypotWithin(sr[i]! - step[0], sg[i]! - step[1], sb[i]! - step[2], supportRadiusLog))
+        supportWeight += wt[i]!;
     }
     return { step, density: dens, supportWeight, totalWeight };
   });

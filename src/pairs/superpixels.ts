@@ -9,6 +9,7 @@
  * - Achanta, R. et al. (2012). SLIC superpixels compared to state-of-the-art superpixel methods.
  *   IEEE TPAMI 34(11): D = d_colour² + (d_xy / S)²·m², assignment within 2S × 2S of each centre.
  */
+import { scratchF32, scratchF64, scratchI32 } from './scratchBuffers.js';
 
 export interface Superpixels {
   /** Per analysis pixel: its superpixel, or −1 for a pixel that is no measurement. */
@@ -49,13 +50,13 @@ export interface SlicImage {
  */
 export function slicImage(logRgb: Float32Array, valid: Uint8Array, width: number, height: number): SlicImage {
   const n = width * height;
-  const bestStart = new Float64Array(n);
+  const bestStart = scratchF64('slic.bestStart', n);
   for (let p = 0; p < n; p++) bestStart[p] = valid[p] ? Infinity : -Infinity;
   const latticeWidth = (width + 1) >> 1;
   const latticeHeight = (height + 1) >> 1;
   const m = latticeWidth * latticeHeight;
-  const latticeRgb = new Float32Array(m * 3);
-  const latticeBestStart = new Float64Array(m);
+  const latticeRgb = scratchF32('slic.latticeRgb', m * 3);
+  const latticeBestStart = scratchF64('slic.latticeBestStart', m);
   for (let j = 0, q = 0; j < latticeHeight; j++) {
     for (let i = 0; i < latticeWidth; i++, q++) {
       const p = 2 * j * width + 2 * i;
@@ -74,13 +75,13 @@ export function slicImage(logRgb: Float32Array, valid: Uint8Array, width: number
     latticeHeight,
     latticeRgb,
     latticeBestStart,
-    best: new Float64Array(n),
-    labels: new Int32Array(n),
-    latticeBest: new Float64Array(m),
-    latticeLabels: new Int32Array(m),
-    stack: new Int32Array(n),
-    stackX: new Int32Array(n),
-    members: new Int32Array(n),
+    best: scratchF64('slic.best', n),
+    labels: scratchI32('slic.labels', n),
+    latticeBest: scratchF64('slic.latticeBest', m),
+    latticeLabels: scratchI32('slic.latticeLabels', m),
+    stack: scratchI32('slic.stack', n),
+    stackX: scratchI32('slic.stackX', n),
+    members: scratchI32('slic.members', n),
   };
 }
 

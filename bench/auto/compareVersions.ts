@@ -3,15 +3,18 @@
  * proposePairs finds? Runs an earlier version (src/pairsBaseline, a scratch copy made as in
  * bench/auto/speed.ts, never committed) and the current one on the 19 real pairs' shadow images and
  * prints, per pair and at most over all of them: a status change, the largest change of the shared β
- * and of any proposal's β (per channel, relative), and the intersection-over-union of the shadow
- * mask and of every proposal's shadow and lit pixels with the earlier version's.
+ * and of any proposal's β (per channel, relative), the intersection-over-union of the shadow
+ * mask and of every proposal's shadow and lit pixels with the earlier version's, and whether the
+ * two results are identical in every field (reasons, outlines and boxes included).
  *   mkdir -p src/pairsBaseline && git archive REV src/pairs | tar -x --strip-components=2 -C src/pairsBaseline
  *   node --import tsx bench/auto/compareVersions.ts
+ * Then the same on every 10th frame of the sample recording, with its sun and ground view.
  */
 import { existsSync } from 'node:fs';
-import type { PairProposals } from '../../src/pairs/proposal.js';
+import type { PairProposals, ProposePairsInput } from '../../src/pairs/proposal.js';
 import type { proposePairs as ProposePairs } from '../../src/pairs/proposePairs.js';
 import { proposePairs } from '../../src/pairs/proposePairs.js';
+import { readFrameImage, readRecording } from '../../src/node/recordingFiles.js';
 import { loadPairs } from '../real-shadows/realShadows.js';
 
 const baselinePath = new URL('../../src/pairsBaseline/proposePairs.ts', import.meta.url);
@@ -69,7 +72,12 @@ function compare(before: PairProposals, after: PairProposals) {
   return { statusSame, countSame, betaChange, confidenceChange, shadowMaskIou, minIou };
 }
 
+/** The whole result as text, typed arrays as plain lists: equal text, identical results. */
+const serialise = (r: PairProposals) =>
+  JSON.stringify(r, (_k, v: unknown) => (ArrayBuffer.isView(v) ? Array.from(v as Uint8Array) : v));
+
 const pairs = await loadPairs();
+let identical = 0;
 let worstBeta = 0;
 let worstConfidence = 0;
 let worstIou = 1;
@@ -79,15 +87,45 @@ for (const pair of pairs) {
   const before = baseline({ image: pair.shadow });
   const after = proposePairs({ image: pair.shadow });
   const c = compare(before, after);
+  const same = serialise(before) === serialise(after);
+  if (same) identical++;
   worstBeta = Math.max(worstBeta, c.betaChange);
   worstConfidence = Math.max(worstConfidence, c.confidenceChange);
   worstIou = Math.min(worstIou, c.minIou);
   if (!c.statusSame) statusChanges++;
   if (!c.countSame) countChanges++;
   console.log(
-    `${pair.spec.id}: status ${before.status}${c.statusSame ? '' : ` → ${after.status}`}, proposals ${before.proposals.length}${c.countSame ? '' : ` → ${after.proposals.length}`}, β change ${c.betaChange.toExponential(2)}, confidence change ${c.confidenceChange.toExponential(2)}, mask IoU ${c.shadowMaskIou.toFixed(4)}, worst region IoU ${c.minIou.toFixed(4)}`,
+    `${pair.spec.id}: status ${before.status}${c.statusSame ? '' : ` → ${after.status}`}, proposals ${before.proposals.length}${c.countSame ? '' : ` → ${after.proposals.length}`}, β change ${c.betaChange.toExponential(2)}, confidence change ${c.confidenceChange.toExponential(2)}, mask IoU ${c.shadowMaskIou.toFixed(4)}, worst region IoU ${c.minIou.toFixed(4)}${same ? ', identical' : ''}`,
   );
 }
 console.log(
-  `over ${pairs.length} pairs: ${statusChanges} status changes, ${countChanges} proposal-count changes, largest β change ${worstBeta.toExponential(2)} (relative, any channel), largest confidence change ${worstConfidence.toExponential(2)}, smallest IoU ${worstIou.toFixed(4)}`,
+  `over ${pairs.length} pairs: ${statusChanges} status changes, ${countChanges} proposal-count changes, largest β change ${worstBeta.toExponential(2)} (relative, any channel), largest confidence change ${worstConfidence.toExponential(2)}, smallest IoU ${worstIou.toFixed(4)}; ${identical} of ${pairs.length} results identical in every field`,
 );
+
+const rec = readRecording('examples/sample-recording');
+let framesIdentical = 0;
+let frames = 0;
+for (let i = 0; i < rec.manifest.frames.length; i += 10) {
+  const fr = rec.manifest.frames[i]!;
+  const input: ProposePairsInput = {
+    image: await readFrameImage(rec, i),
+    sunDirectionWorld: fr.sun_direction_world!,
+    groundView: {
+      kind: 'camera',
+      worldFromCamera: fr.camera.world_from_camera,
+      intrinsics: fr.camera.intrinsics,
+      plane: rec.manifest.ground_plane,
+    },
+  };
+  const before = baseline(input);
+  const after = proposePairs(input);
+  frames++;
+  if (serialise(before) === serialise(after)) framesIdentical++;
+  else {
+    const c = compare(before, after);
+    console.log(
+      `sample frame ${i}: status ${before.status} → ${after.status}, β change ${c.betaChange.toExponential(2)}, mask IoU ${c.shadowMaskIou.toFixed(4)}, worst region IoU ${c.minIou.toFixed(4)}`,
+    );
+  }
+}
+console.log(`sample recording: ${framesIdentical} of ${frames} frames' results identical in every field`);

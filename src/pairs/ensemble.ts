@@ -114,6 +114,37 @@ function add(cluster: Cluster, m: MemberProposal): void {
   cluster.outlineSupport.push(m.outlineSupport);
 }
 
+/**
+ * `values` (each below `limit`) ascending, in a new array: a least-significant-digit radix sort,
+ * 11 bits a pass (two passes below 2²² pixels). Written here because TypedArray.prototype.sort
+ * took a tenth of the whole call on the vote's pixel lists (tens of thousands of indices), about
+ * five times as long as this.
+ */
+export function sortPixelIndices(values: Uint32Array, limit: number): Uint32Array {
+  let from = Uint32Array.from(values);
+  let to = new Uint32Array(values.length);
+  const counts = new Int32Array(2049);
+  for (let shift = 0; shift < 32; shift += 11) {
+    if (shift > 0 && (limit - 1) >>> shift === 0) break;
+    counts.fill(0);
+    for (let i = 0; i < from.length; i++) {
+      const slot = ((from[i]! >>> shift) & 2047) + 1;
+      counts[slot] = counts[slot]! + 1;
+    }
+    for (let b = 0; b < 2048; b++) counts[b + 1] = counts[b + 1]! + counts[b]!;
+    for (let i = 0; i < from.length; i++) {
+      const v = from[i]!;
+      const slot = (v >>> shift) & 2047;
+      to[counts[slot]!] = v;
+      counts[slot] = counts[slot]! + 1;
+    }
+    const t = from;
+    from = to;
+    to = t;
+  }
+  return from;
+}
+
 /** The pixels at least `need` members agree on, ascending; all members' pixels when that is too few. */
 function agreed(bits: Uint8Array, union: readonly number[], need: number, minPx: number): Uint32Array {
   const pick = (k: number) => {
@@ -123,7 +154,7 @@ function agreed(bits: Uint8Array, union: readonly number[], need: number, minPx:
       const p = union[i]!;
       if (popcount(bits[p]!) >= k) out[count++] = p;
     }
-    return out.slice(0, count).sort();
+    return sortPixelIndices(out.subarray(0, count), bits.length);
   };
   const strict = pick(need);
   return strict.length >= minPx || need <= 1 ? strict : pick(1);

@@ -144,19 +144,28 @@ export function boundingBoxPx(indices: Uint32Array, analysis: AnalysisGeometry):
 export function outlinePx(indices: Uint32Array, analysis: AnalysisGeometry): [number, number][] {
   const { width, blockPx: b, fullWidth, fullHeight } = analysis;
   // Per row, only the leftmost and rightmost pixels can carry hull corners.
-  const rows = new Map<number, [number, number]>();
-  for (const p of indices) {
+  let last = 0;
+  for (let k = 0; k < indices.length; k++) if (indices[k]! > last) last = indices[k]!;
+  const height = Math.floor(last / width) + 1;
+  const left = new Int32Array(height).fill(-1);
+  const right = new Int32Array(height);
+  for (let k = 0; k < indices.length; k++) {
+    const p = indices[k]!;
     const x = p % width;
     const y = (p - x) / width;
-    const r = rows.get(y);
-    if (!r) rows.set(y, [x, x]);
-    else {
-      if (x < r[0]) r[0] = x;
-      if (x > r[1]) r[1] = x;
+    if (left[y]! < 0) {
+      left[y] = x;
+      right[y] = x;
+    } else {
+      if (x < left[y]!) left[y] = x;
+      if (x > right[y]!) right[y] = x;
     }
   }
   const points: [number, number][] = [];
-  for (const [y, [xa, xb]] of rows) {
+  for (let y = 0; y < height; y++) {
+    const xa = left[y]!;
+    if (xa < 0) continue;
+    const xb = right[y]!;
     const top = y * b;
     const bottom = Math.min((y + 1) * b, fullHeight);
     const l = xa * b;

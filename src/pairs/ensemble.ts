@@ -19,8 +19,8 @@ import { boundingBoxPx, outlinePx } from './regionMasks.js';
 /** One member's proposal: its eroded shadow and lit analysis pixels. */
 export interface MemberProposal {
   member: number;
-  shadow: number[];
-  lit: number[];
+  shadow: Uint32Array;
+  lit: Uint32Array;
   /** The share of its shadow's outline that steps to this lit ground with the shared β. */
   outlineSupport: number;
 }
@@ -94,19 +94,21 @@ interface Cluster {
 }
 
 /** How much of `pixels` is already in the cluster's union, over the smaller of the two. */
-function overlap(pixels: readonly number[], bits: Uint8Array, unionCount: number): number {
+function overlap(pixels: Uint32Array, bits: Uint8Array, unionCount: number): number {
   let inside = 0;
-  for (const p of pixels) if (bits[p]) inside++;
+  for (let i = 0; i < pixels.length; i++) if (bits[pixels[i]!]) inside++;
   return inside / Math.max(1, Math.min(pixels.length, unionCount));
 }
 
 function add(cluster: Cluster, m: MemberProposal): void {
   const bit = 1 << m.member;
-  for (const p of m.shadow) {
+  for (let i = 0; i < m.shadow.length; i++) {
+    const p = m.shadow[i]!;
     if (!cluster.shadowBits[p]) cluster.shadowUnion.push(p);
     cluster.shadowBits[p] = cluster.shadowBits[p]! | bit;
   }
-  for (const p of m.lit) {
+  for (let i = 0; i < m.lit.length; i++) {
+    const p = m.lit[i]!;
     if (!cluster.litBits[p]) cluster.litUnion.push(p);
     cluster.litBits[p] = cluster.litBits[p]! | bit;
   }

@@ -247,14 +247,17 @@ function memberProposals(
   const found = candidates(seg.graph, labels, supported, d);
   const area = (regions: readonly number[]) => regions.reduce((sum, r) => sum + seg.graph.size[r]!, 0);
   const interiorPixels = (regions: readonly number[], cls: number) => {
-    const out: number[] = [];
+    let count = 0;
+    for (const r of regions) count += seg.offsets[r + 1]! - seg.offsets[r]!;
+    const out = new Uint32Array(count);
+    count = 0;
     for (const r of regions) {
       for (let k = seg.offsets[r]!; k < seg.offsets[r + 1]!; k++) {
         const p = seg.pixels[k]!;
-        if (interior[p] && classOf[p] === cls) out.push(p);
+        if (interior[p] && classOf[p] === cls) out[count++] = p;
       }
     }
-    return out;
+    return out.subarray(0, count);
   };
   const proposals: MemberProposal[] = [];
   for (const cand of found.list) {

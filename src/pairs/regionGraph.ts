@@ -22,7 +22,7 @@ export interface RegionGraph {
   edgeA: Int32Array;
   edgeB: Int32Array;
   edgeLength: Int32Array;
-  /** For each region, the indices into the edge arrays of its edges. */
+  /** For each region, the indices into the edge arrays of its edges (none without texture). */
   edgesOf: number[][];
 }
 
@@ -89,8 +89,8 @@ class PairCounter {
 }
 
 /**
- * @param withTexture false: leave `textureLog` at 0 (the superpixel graph, which only the merge
- *   reads, needs none)
+ * @param withTexture false: leave `textureLog` at 0 and `edgesOf` empty (the superpixel graph, which
+ *   only the merge reads, needs neither; its per-region edge lists are thousands of small arrays)
  * @param logY per pixel log luminance of `logRgb` (logLuminance of its three values), computed once
  *   by the caller because both region graphs and the measurements need it.
  */
@@ -181,7 +181,7 @@ export function regionGraph(
   const edgeA = new Int32Array(e);
   const edgeB = new Int32Array(e);
   const edgeLength = new Int32Array(e);
-  const edgesOf: number[][] = Array.from({ length: count }, () => []);
+  const edgesOf: number[][] = withTexture ? Array.from({ length: count }, () => []) : [];
   for (let i = 0; i < e; i++) {
     const key = adjacency.keys[i]!;
     const a = Math.floor(key / count);
@@ -189,6 +189,7 @@ export function regionGraph(
     edgeA[i] = a;
     edgeB[i] = b;
     edgeLength[i] = adjacency.counts[i]!;
+    if (!withTexture) continue;
     edgesOf[a]!.push(i);
     edgesOf[b]!.push(i);
   }

@@ -1,7 +1,8 @@
 /**
  * erodeClasses (both classes of a labelling eroded in one pass pair) against the definition it
  * replaces: per class, erode() of that class's mask — on random labellings with runs of every
- * length, holes of no measurement, and radii 0–3.
+ * length, holes of no measurement, and radii 0–3; and into buffers passed in that hold another
+ * labelling's result (how findPairs reuses them), the same.
  */
 import { describe, expect, it } from 'vitest';
 import { erode, erodeClasses } from '../../src/pairs/regionMasks.js';
@@ -21,6 +22,17 @@ describe('erodeClasses', () => {
         classOf[p] = random() < 0.15 ? Math.floor(random() * 3) : classOf[p - width]!;
       const radius = trial % 4;
       const both = erodeClasses(classOf, width, height, radius);
+      const dirty = Uint8Array.from(classOf, () => Math.floor(random() * 3));
+      const reused = erodeClasses(
+        classOf,
+        width,
+        height,
+        radius,
+        dirty,
+        dirty.map((v) => 2 - v),
+      );
+      expect(reused).toBe(dirty);
+      expect(Array.from(reused)).toEqual(Array.from(both));
       for (const c of [1, 2]) {
         const mask = classOf.map((v) => (v === c ? 1 : 0));
         const one = erode(mask, width, height, radius);

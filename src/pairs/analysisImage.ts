@@ -9,6 +9,7 @@
  */
 import type { LinearImage } from '../radiometry/linearImage.js';
 import type { PixelRect } from '../radiometry/patchStatistics.js';
+import { scratchF32, scratchU8 } from './scratchBuffers.js';
 
 /** Per analysis pixel: why it is no measurement (0: it is one). */
 export const PIXEL_VALID = 0;
@@ -31,18 +32,25 @@ export function analysisBlockPx(width: number, height: number, maxSidePx: number
   return Math.max(1, Math.ceil(Math.max(width, height) / maxSidePx));
 }
 
+/**
+ * @param reuse true: the image's buffers are proposePairs' scratch (scratchBuffers.ts), valid
+ *   until its next call; for a caller that keeps the image only for the length of one call
+ */
 export function makeAnalysisImage(
   image: LinearImage,
   maxSidePx: number,
   nearBlackLinear: number,
   roi?: PixelRect,
+  reuse = false,
 ): AnalysisImage {
   const { width: fw, height: fh, data, clipThresholdLinear: clip } = image;
   const b = analysisBlockPx(fw, fh, maxSidePx);
   const width = Math.ceil(fw / b);
   const height = Math.ceil(fh / b);
-  const rgb = new Float32Array(width * height * 3);
-  const flag = new Uint8Array(width * height);
+  const rgb = reuse
+    ? scratchF32('analysis.rgb', width * height * 3).fill(0)
+    : new Float32Array(width * height * 3);
+  const flag = reuse ? scratchU8('analysis.flag', width * height) : new Uint8Array(width * height);
   for (let ay = 0; ay < height; ay++) {
     const y1 = Math.min((ay + 1) * b, fh);
     for (let ax = 0; ax < width; ax++) {

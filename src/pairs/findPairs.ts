@@ -289,7 +289,7 @@ function proposalsForMode(
   const n = width * height;
   const d = mode.step;
   const consensusBeta: Rgb = [Math.exp(-d[0]), Math.exp(-d[1]), Math.exp(-d[2])];
-  const shadowVotes = new Uint8Array(n);
+  const shadowVotes = scratchU8('mode.shadowVotes', n).fill(0); // read only here
   const all: MemberProposal[] = [];
   let componentsWithoutLit = 0;
   let candidateCount = 0;

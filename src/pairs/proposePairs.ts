@@ -116,7 +116,8 @@ export function proposePairs(
       );
     }
   }
-  const analysis = makeAnalysisImage(image, opts.analysisMaxSidePx, opts.nearBlackLinear, roi);
+  // Scratch buffers: the analysis image lives only for this call (its result holds none of it).
+  const analysis = makeAnalysisImage(image, opts.analysisMaxSidePx, opts.nearBlackLinear, roi, true);
   const shares = flagShares(analysis);
   if (shares.inside < MIN_ANALYSIS_PIXELS)
     return empty(

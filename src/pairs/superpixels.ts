@@ -87,7 +87,8 @@ export function slicImage(logRgb: Float32Array, valid: Uint8Array, width: number
 
 /**
  * @param image the image's log RGB and shared buffers (slicImage); runs on one image may not
- *   overlap (they share its scratch), and the result owns none of it
+ *   overlap (they share its scratch), and the labels returned are scratch too: valid until the
+ *   next run (segmentation.ts reads them into its merged labels at once)
  * @param gridPx S, the seed spacing in pixels
  * @param compactness m, log units per S of distance: how strongly position counts against colour
  * @param seedOffset the seed grid's phase, as fractions of the seed spacing in x and y (each in
@@ -264,7 +265,7 @@ function updateCentres(
 function relabelConnected(image: SlicImage, minSize: number): Superpixels {
   const { labels, width, height, stack, stackX, members } = image;
   const n = width * height;
-  const out = new Int32Array(n).fill(-1);
+  const out = scratchI32('slic.out', n).fill(-1); // read by the graph and the merge, then dropped
   let count = 0;
   for (let start = 0; start < n; start++) {
     const l = labels[start]!;

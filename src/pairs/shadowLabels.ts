@@ -63,6 +63,19 @@ export function shadowLabels(
     }
     return Math.min(s, t2);
   };
+  // Each boundary's four costs, from either side, computed once: the sweeps only look them up
+  // (the same expressions as cost(), so the same values). costs[8e + 4·side + 2·x_near + x_far],
+  // side 0 seen from edgeA[e], 1 from edgeB[e].
+  const edgeCount = edgeA.length;
+  const costs = new Float64Array(edgeCount * 8);
+  for (let e = 0; e < edgeCount; e++) {
+    const a = edgeA[e]!;
+    const b = edgeB[e]!;
+    for (let x = 0; x < 4; x++) {
+      costs[e * 8 + x] = cost(a, x >> 1, b, x & 1);
+      costs[e * 8 + 4 + x] = cost(b, x >> 1, a, x & 1);
+    }
+  }
   for (let sweep = 0; sweep < maxSweeps; sweep++) {
     let changed = 0;
     for (const i of order) {
@@ -70,10 +83,12 @@ export function shadowLabels(
       let e0 = 0;
       let e1 = 0;
       for (const e of edgesOf[i]!) {
-        const j = edgeA[e] === i ? edgeB[e]! : edgeA[e]!;
+        const side = edgeA[e] === i ? 0 : 1;
+        const j = side === 0 ? edgeB[e]! : edgeA[e]!;
         const w = edgeLength[e]!;
-        e0 += w * cost(i, 0, j, labels[j]!);
-        e1 += w * cost(i, 1, j, labels[j]!);
+        const base = e * 8 + side * 4 + labels[j]!;
+        e0 += w * costs[base]!;
+        e1 += w * costs[base + 2]!;
       }
       for (const t of through[i]!) {
         e0 += t.w * cost(i, 0, t.b, labels[t.b]!);

@@ -1,30 +1,39 @@
 /**
- * Per-image CPU time of proposePairs against an earlier version of src/pairs, interleaved in one
+ * Per-image CPU time of proposePairs against earlier versions of src/pairs, interleaved in one
  * run on the 19 real pairs' images (the machine's load changes from minute to minute, so only a
- * same-run comparison means anything):
+ * same-run comparison means anything). Each earlier version is a scratch copy in a folder
+ * src/pairsBaseline… (never committed), named by the folder:
  *   mkdir -p src/pairsBaseline && git archive REV src/pairs | tar -x --strip-components=2 -C src/pairsBaseline
+ *   mkdir -p src/pairsBaseline-single && git archive REV2 src/pairs | tar -x … -C src/pairsBaseline-single
  *   node --import tsx bench/auto/speed.ts [reps]
- * Prints medians of process.cpuUsage (user + system) and of wall time per call. src/pairsBaseline
- * is a scratch copy, never committed; without it only the current version is timed.
+ * Prints medians of process.cpuUsage (user + system) and of wall time per call, and each version's
+ * median CPU over the current one's. Without such a folder only the current version is timed.
  */
-import { existsSync } from 'node:fs';
+import { existsSync, readdirSync } from 'node:fs';
 import type { proposePairs as ProposePairs } from '../../src/pairs/proposePairs.js';
 import { proposePairs } from '../../src/pairs/proposePairs.js';
 import { loadPairs } from '../real-shadows/realShadows.js';
 
-const baselinePath = new URL('../../src/pairsBaseline/proposePairs.ts', import.meta.url);
-const baselinePairs: typeof ProposePairs | null = existsSync(baselinePath)
-  ? ((await import(baselinePath.href)) as { proposePairs: typeof ProposePairs }).proposePairs
-  : null;
+const srcDir = new URL('../../src/', import.meta.url);
+const runs: Record<string, typeof ProposePairs> = {};
+for (const dir of readdirSync(srcDir)
+  .filter((d) => d.startsWith('pairsBaseline'))
+  .sort()) {
+  const entry = new URL(`${dir}/proposePairs.ts`, srcDir);
+  if (!existsSync(entry)) continue;
+  runs[dir] = ((await import(entry.href)) as { proposePairs: typeof ProposePairs }).proposePairs;
+}
+runs.current = proposePairs;
 
 const reps = Number(process.argv[2] ?? 5);
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1]!;
 const pairs = await loadPairs();
-const runs: Record<string, typeof ProposePairs> = baselinePairs
-  ? { baseline: baselinePairs, current: proposePairs }
-  : { current: proposePairs };
-const cpu: Record<string, number[]> = { baseline: [], current: [] };
-const wall: Record<string, number[]> = { baseline: [], current: [] };
+const cpu: Record<string, number[]> = {};
+const wall: Record<string, number[]> = {};
+for (const name of Object.keys(runs)) {
+  cpu[name] = [];
+  wall[name] = [];
+}
 for (const pair of pairs) for (const f of Object.values(runs)) f({ image: pair.shadow }); // warm-up
 for (let r = 0; r < reps; r++) {
   for (const pair of pairs) {
@@ -38,7 +47,8 @@ for (let r = 0; r < reps; r++) {
     }
   }
 }
+const currentCpu = median(cpu.current!);
 for (const name of Object.keys(runs))
   console.log(
-    `${name}: median CPU ${median(cpu[name]!).toFixed(1)} ms, median wall ${median(wall[name]!).toFixed(1)} ms (${cpu[name]!.length} runs)`,
+    `${name}: median CPU ${median(cpu[name]!).toFixed(1)} ms, median wall ${median(wall[name]!).toFixed(1)} ms (${cpu[name]!.length} runs), CPU ratio to current ${(median(cpu[name]!) / currentCpu).toFixed(2)}`,
   );

@@ -93,6 +93,44 @@ def variant_table(scored: dict, model_cases: list[str], cameras=("textured", "de
     return rows, summary
 
 
+def _pairs_v(pairs: dict | None, digits: int = 4) -> str:
+    """A variant's V per pair ({pair: [lit, shadow]}) as "lit, shadow" ("; " between pairs)."""
+    if not pairs:
+        return "—"
+    return "; ".join(f"{v[0]:.{digits}f}, {v[1]:.{digits}f}" for v in pairs.values())
+
+
+def _pairs_v_difference(pairs: dict | None, reference: dict | None) -> str:
+    if not pairs or not reference:
+        return "—"
+    return "; ".join(f"{pairs[k][0] - reference[k][0]:+.4f}, {pairs[k][1] - reference[k][1]:+.4f}".replace("-", "−") for k in pairs if k in reference)
+
+
+def sky_visibility_scene_table(rows: list[dict], scored: dict, case_of: dict, model_cases: list[str]) -> str:
+    """Per scene (`default` camera): each patch's V ray-traced and from planes, and the ratio error
+    with true V, V = 1, V from planes and each perturbed draw. The full run and --partial both write
+    it, so a full `make bench-accuracy` keeps the per-scene rows (it used to drop them)."""
+    patches: dict = {}
+    for r in rows:
+        if r["camera"] == "default" and case_of.get(r["recording"]) in model_cases:
+            patches.setdefault(case_of[r["recording"]], {})[r["variant"]] = {k: list(v) for k, v in r["sky_visibility"].items()}
+    lines = [
+        "| scene | V lit, shadow: ray-traced | from planes | planes − ray-traced | ratio %: true V | V = 1 | planes | perturbed draws |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|",
+    ]
+    for case in model_cases:
+        if case not in patches:
+            continue
+        v = patches[case]
+        ratio = {var: s["ratio_pct"] for (c, cam, var), s in scored.items() if c == case and cam == "default"}
+        draws = ", ".join(_fmt(ratio[k]) for k in sorted(ratio) if _is_variant(k, "v-planes-perturbed") and k != "v-planes-perturbed")
+        lines.append(
+            f"| {case} | {_pairs_v(v.get('true-v'))} | {_pairs_v(v.get('v-planes'))} | {_pairs_v_difference(v.get('v-planes'), v.get('true-v'))} | "
+            f"{_fmt(ratio.get('true-v'))} | {_fmt(ratio.get('v-1'))} | {_fmt(ratio.get('v-planes'))} | {draws or '—'} |"
+        )
+    return "\n".join(lines)
+
+
 def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_manifest: dict | None, cameras: dict, spp: tuple[int, int], machine: str, elapsed_s: float) -> dict:
     info = {m["case"]: m for m in meta}
     case_of = {m["dir"]: m["case"] for m in meta}
@@ -231,6 +269,8 @@ def build(meta: list[dict], rows: list[dict], sequence: dict | None, sample_mani
         "all on the real textured scene (`textured` and `default`), not with the texture divided out.\n"
     )
     md.append(_table(["scene", "what", "camera", "ratio %", "sun °", "sky °", "abs sun %", "abs sky %"], eff_rows) + "\n")
+    md.append("Per scene (`default` camera): the lit and shadow patch's V, ray-traced (Mitsuba, the reference) and from planes, and the ratio error with each V:\n")
+    md.append(sky_visibility_scene_table(rows, scored, case_of, model_cases) + "\n")
 
     # --- per case, default camera ------------------------------------------------------------------
     per_rows = []

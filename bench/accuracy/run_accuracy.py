@@ -99,20 +99,13 @@ def partial_report(meta: list[dict], rows: list[dict], spp: tuple[int, int], ela
     floor, floor_summary = report.variant_table(scored, model_cases, variants=(("true-v", "true V (ray-traced), the noise floor"),))
     patches = {}
     for r in rows:
-        if r["camera"] != "default":
-            continue
-        case = case_of[r["recording"]]
-        for pair, (v_lit, v_shadow) in r["sky_visibility"].items():
-            patches.setdefault(case, {}).setdefault(r["variant"], {})[pair] = [round(v_lit, 4), round(v_shadow, 4)]
+        if r["camera"] == "default":
+            patches.setdefault(case_of[r["recording"]], {})[r["variant"]] = {pair: [round(v_lit, 4), round(v_shadow, 4)] for pair, (v_lit, v_shadow) in r["sky_visibility"].items()}
     lines = ["| scenes | what | camera | ratio % median (max) |", "|---|---|---|---:|"]
     lines += [f"| {t[0]} | {t[1]} | {t[2]} | {t[3]} |" for t in table]
     lines += [f"| {t[0]} | {t[1]} | {t[2]} | {t[3]} |" for t in floor]
     per_case = {c: {var: round(v["ratio_pct"], 2) for (case, cam, var), v in scored.items() if case == c and cam == "default"} for c in model_cases}
-    lines += ["", "| scene | V lit, shadow: ray-traced | from planes | perturbed draw 0 | ratio % (`default`): true V, V = 1, planes, perturbed draws |", "|---|---:|---:|---:|---:|"]
-    for case, variants in patches.items():
-        r = per_case.get(case, {})
-        perturbed = ", ".join(str(r[k]) for k in sorted(r) if k.startswith("v-planes-perturbed-"))
-        lines.append(f"| {case} | {variants.get('true-v')} | {variants.get('v-planes')} | {variants.get('v-planes-perturbed-0')} | {r.get('true-v')}, {r.get('v-1')}, {r.get('v-planes')}, {perturbed} |")
+    lines += ["", report.sky_visibility_scene_table(rows, scored, case_of, model_cases)]
     return {
         "cases": model_cases,
         "spp": list(spp),

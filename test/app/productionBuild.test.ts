@@ -19,10 +19,9 @@ import { buildApp } from '../../app/build.js';
 import { contentSecurityPolicyText } from '../../app/contentSecurityPolicy.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../browser/harness.js';
 import { APP_VIEWPORT, collectEstimates, collectedEstimates, type LumbraEstimate } from './appHarness.js';
+import { CLOUD_START_S } from './sampleCloud.js';
 
 const SUB_PATH = '/lumbra/';
-// bench/scenes/lumbra_scenes/sample.py: the cloud starts covering the sun at 3.0 s.
-const CLOUD_START_S = 3.0;
 
 describe('the app as a static site', () => {
   let dir = '';

@@ -30,27 +30,9 @@ import {
   sampleManifest,
   waitForApi,
 } from '../appHarness.js';
+import { angleDeg, cloudPhase, luminance } from '../sampleCloud.js';
 
-// bench/scenes/lumbra_scenes/sample.py: the cloud covers the sun from 3.0 s to 6.6 s, 0.6 s edges.
-const CLOUD_START_S = 3.0;
-const CLOUD_END_S = 6.6;
-const CLOUD_EDGE_S = 0.6;
-const SETTLE_S = 0.5;
 const START_FRAME = 5;
-
-const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
-
-function angleDeg(a: readonly number[], b: readonly number[]): number {
-  const dot = a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
-  const n = Math.hypot(a[0]!, a[1]!, a[2]!) * Math.hypot(b[0]!, b[1]!, b[2]!);
-  return (Math.acos(Math.min(1, dot / n)) * 180) / Math.PI;
-}
-
-function phase(timeS: number): 'clear' | 'covered' | 'edge' {
-  if (timeS < CLOUD_START_S || timeS > CLOUD_END_S + CLOUD_EDGE_S + SETTLE_S) return 'clear';
-  if (timeS > CLOUD_START_S + CLOUD_EDGE_S + SETTLE_S && timeS < CLOUD_END_S) return 'covered';
-  return 'edge';
-}
 
 interface AutoApi {
   state: string;
@@ -156,7 +138,7 @@ describe('Auto in playback on the bundled sample', () => {
     const clearSunLuminance = luminance(manifest.frames[0]!.ground_truth!.sun_irradiance!);
     for (const e of estimates) {
       const frame = manifest.frames[e.frame]!;
-      const p = phase((frameTimeMs(frame) - t0) / 1000);
+      const p = cloudPhase((frameTimeMs(frame) - t0) / 1000);
       if (p === 'edge') continue;
       wanted++;
       if (!e.hasEstimate) continue;

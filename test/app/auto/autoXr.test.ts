@@ -25,22 +25,11 @@ import {
   pavingRatioWithUnitV,
 } from '../xr/xrHarness.js';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
+import { cloudPhase, luminance } from '../sampleCloud.js';
 
-const CLOUD_START_S = 3.0;
-const CLOUD_END_S = 6.6;
-const CLOUD_EDGE_S = 0.6;
-const SETTLE_S = 0.5;
 const VIEWPORT = { width: 480, height: 270 };
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
-const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
-
-function phase(timeS: number): 'clear' | 'covered' | 'edge' {
-  if (timeS < CLOUD_START_S || timeS > CLOUD_END_S + CLOUD_EDGE_S + SETTLE_S) return 'clear';
-  if (timeS > CLOUD_START_S + CLOUD_EDGE_S + SETTLE_S && timeS < CLOUD_END_S) return 'covered';
-  return 'edge';
-}
-
 describe('Auto in AR under WebXR emulation', () => {
   let harness: BrowserHarness;
   let emulator: { path: string; remove: () => void };
@@ -138,7 +127,7 @@ describe('Auto in AR under WebXR emulation', () => {
     for (const e of estimates) {
       const index = progress.cameraLog[e.frame]!;
       const f = manifest.frames[index]!;
-      const p = phase((Date.parse(f.time_utc as string) - t0) / 1000);
+      const p = cloudPhase((Date.parse(f.time_utc as string) - t0) / 1000);
       if (p === 'edge' || index === 0) continue;
       wanted++;
       if (!e.hasEstimate) continue;

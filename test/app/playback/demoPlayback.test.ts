@@ -41,27 +41,7 @@ import {
   sampleManifest,
   waitForApi,
 } from '../appHarness.js';
-
-// bench/scenes/lumbra_scenes/sample.py: the cloud covers the sun from 3.0 s to 6.6 s, 0.6 s edges.
-const CLOUD_START_S = 3.0;
-const CLOUD_END_S = 6.6;
-const CLOUD_EDGE_S = 0.6;
-const SETTLE_S = 0.5;
-
-const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
-
-function angleDeg(a: readonly number[], b: readonly number[]): number {
-  const dot = a[0]! * b[0]! + a[1]! * b[1]! + a[2]! * b[2]!;
-  const n = Math.hypot(a[0]!, a[1]!, a[2]!) * Math.hypot(b[0]!, b[1]!, b[2]!);
-  return (Math.acos(Math.min(1, dot / n)) * 180) / Math.PI;
-}
-
-/** Clear (no cloud and settled), covered (full cloud and settled), or in between. */
-function phase(timeS: number): 'clear' | 'covered' | 'edge' {
-  if (timeS < CLOUD_START_S || timeS > CLOUD_END_S + CLOUD_EDGE_S + SETTLE_S) return 'clear';
-  if (timeS > CLOUD_START_S + CLOUD_EDGE_S + SETTLE_S && timeS < CLOUD_END_S) return 'covered';
-  return 'edge';
-}
+import { angleDeg, cloudPhase, luminance } from '../sampleCloud.js';
 
 /**
  * The rendered shadow against the same frame without the object: per pixel, linear ratio
@@ -169,7 +149,7 @@ describe('the demo on the bundled sample', () => {
     for (const e of estimates) {
       const timeS = (frameTimeMs(manifest.frames[e.frame]!) - t0) / 1000;
       const truth = e.groundTruth!;
-      const p = phase(timeS);
+      const p = cloudPhase(timeS);
       if (p === 'edge') continue;
       expect(e.hasEstimate, `frame ${e.frame}: ${e.reason}`).toBe(true);
       if (p === 'covered') {

@@ -16,9 +16,7 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import { animationFrames, appPath, waitForApi } from '../appHarness.js';
-
-const CLOUD_START_S = 3.0;
-const CLOUD_END_S = 6.6;
+import { CLOUD_END_S, CLOUD_START_S } from '../sampleCloud.js';
 
 interface Box {
   what: string;

@@ -53,12 +53,9 @@ import {
   tapAt,
   pavingRatioWithUnitV,
 } from './xrHarness.js';
+import { cloudPhase, luminance } from '../sampleCloud.js';
 
 const SAMPLE = SAMPLE_DIR;
-const CLOUD_START_S = 3.0;
-const CLOUD_END_S = 6.6;
-const CLOUD_EDGE_S = 0.6;
-const SETTLE_S = 0.5;
 const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
 
 const manifest = sampleManifest();
@@ -71,14 +68,6 @@ const query = {
   lat: String(manifest.location.latitude_deg),
   lon: String(manifest.location.longitude_deg),
 };
-const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
-
-function phase(timeS: number): 'clear' | 'covered' | 'edge' {
-  if (timeS < CLOUD_START_S || timeS > CLOUD_END_S + CLOUD_EDGE_S + SETTLE_S) return 'clear';
-  if (timeS > CLOUD_START_S + CLOUD_EDGE_S + SETTLE_S && timeS < CLOUD_END_S) return 'covered';
-  return 'edge';
-}
-
 async function xrState(page: Page): Promise<LumbraXrState> {
   return page.evaluate(() => JSON.parse(JSON.stringify(window.lumbra!.xr)) as LumbraXrState);
 }
@@ -300,7 +289,7 @@ describe('AR mode under WebXR emulation', () => {
       const index = progress.cameraLog[e.frame]!;
       const f = manifest.frames[index]!;
       const timeS = (Date.parse(f.time_utc as string) - t0) / 1000;
-      const p = phase(timeS);
+      const p = cloudPhase(timeS);
       if (p === 'edge' || index === 0) continue; // frame 0 is also where the test tapped and waited
       expect(e.hasEstimate, `camera frame ${e.frame} (recording ${index}): ${e.reason}`).toBe(true);
       if (p === 'covered') {

@@ -31,10 +31,10 @@ import {
   waitForApi,
 } from '../appHarness.js';
 import { bundleEmulator, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xrHarness.js';
+import { CLOUD_START_S } from '../sampleCloud.js';
 
 const SAMPLE = SAMPLE_DIR;
 const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
-const CLOUD_START_S = 3.0;
 const OBJECT_AT: [number, number, number] = [0.3, 0, -2.954];
 /** Every 5th pixel is enough to tell frames apart and keeps the search fast. */
 const PIXEL_STEP = 5;

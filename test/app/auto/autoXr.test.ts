@@ -13,11 +13,10 @@
  * value under the cloud; 90 % of the clear and covered camera frames estimated (a pair may leave the
  * view and be proposed again); the session ends with the GPU objects freed.
  */
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
+import { describe, expect, it } from 'vitest';
 import { appPath, collectedEstimates, collectEstimates, sampleManifest, waitForApi } from '../appHarness.js';
 import {
-  bundleEmulator,
+  useXrEmulation,
   emulationProgress,
   endSessionAndExpectFreed,
   openEmulatedApp,
@@ -31,23 +30,12 @@ const VIEWPORT = { width: 480, height: 270 };
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
 describe('Auto in AR under WebXR emulation', () => {
-  let harness: BrowserHarness;
-  let emulator: { path: string; remove: () => void };
-
-  beforeAll(async () => {
-    emulator = await bundleEmulator();
-    harness = await startBrowserHarness();
-  }, 180_000);
-
-  afterAll(async () => {
-    await harness?.close();
-    emulator?.remove();
-  });
+  const xr = useXrEmulation();
 
   it('proposes on the camera image, anchors the accepted pairs on the ground, and estimates within tolerance', async () => {
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       { cameraAccess: true, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
       appPath({
         sky: '8',

@@ -9,9 +9,8 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { BrowserContext, Page } from 'playwright-core';
 import { build } from 'vite';
-import { expect } from 'vitest';
-import type { BrowserHarness } from '../../browser/harness.js';
-import { REPO_ROOT } from '../../browser/harness.js';
+import { afterAll, beforeAll, expect } from 'vitest';
+import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import type { RecordingFrame } from '../../../src/index.js';
 import type { XrEmulationOptions } from './emulator.js';
 import { animationFrames, waitForApi } from '../appHarness.js';
@@ -48,6 +47,36 @@ export async function bundleEmulator(): Promise<{ path: string; remove: () => vo
     },
   });
   return { path: join(dir, 'emulator.js'), remove: () => rmSync(dir, { recursive: true, force: true }) };
+}
+
+/** A test file's browser and bundled emulator, made once before its tests and freed after them. */
+export interface XrEmulation {
+  readonly harness: BrowserHarness;
+  readonly emulatorPath: string;
+}
+
+/** Registers the file's beforeAll/afterAll that bundle the emulator and start the browser. */
+export function useXrEmulation(): XrEmulation {
+  let harness: BrowserHarness | undefined;
+  let emulator: { path: string; remove: () => void } | undefined;
+  beforeAll(async () => {
+    emulator = await bundleEmulator();
+    harness = await startBrowserHarness();
+  }, 180_000);
+  afterAll(async () => {
+    await harness?.close();
+    emulator?.remove();
+  });
+  return {
+    get harness() {
+      if (!harness) throw new Error('the browser harness is not started (used outside a test?)');
+      return harness;
+    },
+    get emulatorPath() {
+      if (!emulator) throw new Error('the emulator is not bundled (used outside a test?)');
+      return emulator.path;
+    },
+  };
 }
 
 /** A fresh context and page with the emulator installed, at `path` (the app's URL). */

@@ -27,9 +27,8 @@
 import { readFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { describe, expect, it } from 'vitest';
 import { magneticDeclination } from '../../../src/index.js';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import jpeg from 'jpeg-js';
 import {
   animationFrames,
@@ -44,7 +43,7 @@ import {
 } from '../appHarness.js';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
 import {
-  bundleEmulator,
+  useXrEmulation,
   emulationProgress,
   endSessionAndExpectFreed,
   openEmulatedApp,
@@ -102,23 +101,12 @@ function expectPlaced(state: LumbraXrState, objectAt: readonly number[]): void {
 }
 
 describe('AR mode under WebXR emulation', () => {
-  let harness: BrowserHarness;
-  let emulator: { path: string; remove: () => void };
-
-  beforeAll(async () => {
-    emulator = await bundleEmulator();
-    harness = await startBrowserHarness();
-  }, 180_000);
-
-  afterAll(async () => {
-    await harness?.close();
-    emulator?.remove();
-  });
+  const xr = useXrEmulation();
 
   it('without camera access: finds the ground, places anchored patches and the object, says there are no camera pixels, ends cleanly', async () => {
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       { cameraAccess: false, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
       appPath(query),
       VIEWPORT,
@@ -177,8 +165,8 @@ describe('AR mode under WebXR emulation', () => {
       skyIrradiance: [...truthSky] as [number, number, number],
     };
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       { cameraAccess: true, lightEstimation, recordingUrl: '/examples/sample-recording/' },
       appPath(query),
       VIEWPORT,

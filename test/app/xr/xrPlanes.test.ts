@@ -33,7 +33,6 @@ import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
 import { patchSkyVisibility } from '../../../src/index.js';
 import { readRecording } from '../../../src/node/recordingFiles.js';
 import { lumbra } from '../../cli/cliHarness.js';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import {
   animationFrames,
   appPath,
@@ -44,7 +43,7 @@ import {
   waitForApi,
 } from '../appHarness.js';
 import type { EmulatedWall } from './emulator.js';
-import { bundleEmulator, endSessionAndExpectFreed, openEmulatedApp, tapAt } from './xrHarness.js';
+import { useXrEmulation, endSessionAndExpectFreed, openEmulatedApp, tapAt } from './xrHarness.js';
 
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
@@ -92,26 +91,21 @@ async function xrState(page: Page): Promise<LumbraXrState> {
 }
 
 describe('AR mode with plane detection (emulated)', () => {
-  let harness: BrowserHarness;
-  let emulator: { path: string; remove: () => void };
+  const xr = useXrEmulation();
 
   let dir: string;
   beforeAll(async () => {
     dir = mkdtempSync(join(tmpdir(), 'lumbra-xr-planes-'));
-    emulator = await bundleEmulator();
-    harness = await startBrowserHarness();
   }, 180_000);
 
   afterAll(async () => {
-    await harness?.close();
-    emulator?.remove();
     rmSync(dir, { recursive: true, force: true });
   });
 
   it('gives patches beside walls the V the form factor predicts, and the estimate the truth', async () => {
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       {
         cameraAccess: true,
         lightEstimation: null,

@@ -20,7 +20,6 @@ import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { readRecording } from '../../../src/node/recordingFiles.js';
 import { parseUtcTimeMs } from '../../../src/index.js';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import { lumbra } from '../../cli/cliHarness.js';
 import {
   animationFrames,
@@ -30,7 +29,7 @@ import {
   sampleManifest,
   waitForApi,
 } from '../appHarness.js';
-import { bundleEmulator, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xrHarness.js';
+import { useXrEmulation, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xrHarness.js';
 import { CLOUD_START_S } from '../sampleCloud.js';
 
 const SAMPLE = SAMPLE_DIR;
@@ -84,8 +83,7 @@ async function enterAr(page: Page): Promise<void> {
 }
 
 describe('recording an AR session under WebXR emulation', () => {
-  let harness: BrowserHarness;
-  let emulator: { path: string; remove: () => void };
+  const xr = useXrEmulation();
   let dir: string;
   let zipFile: string;
   /** The page's message after saving: '' or the dropped-frames notice. */
@@ -95,20 +93,16 @@ describe('recording an AR session under WebXR emulation', () => {
 
   beforeAll(async () => {
     dir = mkdtempSync(join(tmpdir(), 'lumbra-xr-record-'));
-    emulator = await bundleEmulator();
-    harness = await startBrowserHarness();
   }, 180_000);
 
   afterAll(async () => {
-    await harness?.close();
-    emulator?.remove();
     rmSync(dir, { recursive: true, force: true });
   });
 
   it('without camera access: the Record button is disabled and says there are no camera pixels', async () => {
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       { cameraAccess: false, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
       appPath(query),
       VIEWPORT,
@@ -130,8 +124,8 @@ describe('recording an AR session under WebXR emulation', () => {
 
   it('with camera access: records about 2 s after the taps and downloads lumbra-YYYYMMDD-HHMMSS.zip', async () => {
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       { cameraAccess: true, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
       appPath(query),
       VIEWPORT,

@@ -3,11 +3,19 @@
  * from Eq. 6–7 with a known sun and sky), its frame 0 as a y4m clip for Chromium's fake camera
  * (`--use-file-for-fake-video-capture`), and where its patches project in that frame (the taps).
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, readFileSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { chromium, type Browser, type BrowserContext, type Page } from 'playwright-core';
 import { parseRecordingJson, projectPatch, type RecordingManifest } from '../../src/index.js';
-import { CHROMIUM_ARGS, CHROMIUM_PATH, REPO_ROOT } from '../browser/harness.js';
+import { afterAll, beforeAll } from 'vitest';
+import {
+  CHROMIUM_ARGS,
+  CHROMIUM_PATH,
+  REPO_ROOT,
+  startBrowserHarness,
+  type BrowserHarness,
+} from '../browser/harness.js';
 import { readPngRgba8 } from '../gpu/gpuTestTools.js';
 import { APP_VIEWPORT, appPath, waitForApi } from './appHarness.js';
 import { y4mFromRgba } from './y4m.js';
@@ -45,6 +53,46 @@ export async function launchWithFakeCamera(dir: string): Promise<Browser> {
       `--use-file-for-fake-video-capture=${clip}`,
     ],
   });
+}
+
+/** A test file's app server and fake-camera browser, made once before its tests, freed after. */
+export interface FakeCameraSession {
+  readonly harness: BrowserHarness;
+  readonly browser: Browser;
+  /** A temporary folder of the file's own (the y4m clip lies in it), removed after the tests. */
+  readonly dir: string;
+}
+
+/** Registers the file's beforeAll/afterAll: a temporary folder, the app server, the camera browser. */
+export function useFakeCamera(prefix: string): FakeCameraSession {
+  let harness: BrowserHarness | undefined;
+  let browser: Browser | undefined;
+  let dir: string | undefined;
+  beforeAll(async () => {
+    dir = mkdtempSync(join(tmpdir(), prefix));
+    harness = await startBrowserHarness();
+    browser = await launchWithFakeCamera(dir);
+  }, 180_000);
+  afterAll(async () => {
+    await browser?.close();
+    await harness?.close();
+    if (dir) rmSync(dir, { recursive: true, force: true });
+  });
+  const started = <T>(value: T | undefined): T => {
+    if (value === undefined) throw new Error('the fake-camera session is not started (used outside a test?)');
+    return value;
+  };
+  return {
+    get harness() {
+      return started(harness);
+    },
+    get browser() {
+      return started(browser);
+    },
+    get dir() {
+      return started(dir);
+    },
+  };
 }
 
 /**

@@ -7,34 +7,15 @@
  * ±10 %, as the tapped camera test (test/app/camera/cameraMode.test.ts): the y4m's 4:2:0 chroma
  * and BT.601 round trip and the 8-bit video path. Then a tap pair is added: both pairs measured.
  */
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import type { Browser } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
+import { describe, expect, it } from 'vitest';
 import { readEstimate, waitForApi } from '../appHarness.js';
-import { launchWithFakeCamera, openCameraMode, patchCentrePx } from '../fakeCamera.js';
+import { openCameraMode, patchCentrePx, useFakeCamera } from '../fakeCamera.js';
 
 describe('Auto in camera mode (fake camera, y4m clip)', () => {
-  let harness: BrowserHarness;
-  let browser: Browser;
-  let dir: string;
-
-  beforeAll(async () => {
-    dir = mkdtempSync(join(tmpdir(), 'lumbra-auto-camera-'));
-    harness = await startBrowserHarness();
-    browser = await launchWithFakeCamera(dir);
-  }, 180_000);
-
-  afterAll(async () => {
-    await browser?.close();
-    await harness?.close();
-    rmSync(dir, { recursive: true, force: true });
-  });
+  const camera = useFakeCamera('lumbra-auto-camera-');
 
   it('proposes on the video, accepts, estimates within 10 % of the truth, and mixes with taps', async () => {
-    const { context, page, manifest, errors } = await openCameraMode(browser, harness.baseUrl);
+    const { context, page, manifest, errors } = await openCameraMode(camera.browser, camera.harness.baseUrl);
     const { width, height } = manifest.frames[0]!.camera.intrinsics;
     await page.locator('#auto').click();
     await waitForApi(

@@ -6,34 +6,15 @@
  * 4.275/1.35 = 3.17 in green. Then the heading calibration's two taps (an object's foot, its
  * shadow's tip) on the assumed ground must turn lumbra's sun to lie opposite the shadow.
  */
-import { mkdtempSync, rmSync } from 'node:fs';
-import { tmpdir } from 'node:os';
-import { join } from 'node:path';
-import type { Browser } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
+import { describe, expect, it } from 'vitest';
 import { readEstimate, waitForApi } from '../appHarness.js';
-import { launchWithFakeCamera, openCameraMode, patchCentrePx } from '../fakeCamera.js';
+import { openCameraMode, patchCentrePx, useFakeCamera } from '../fakeCamera.js';
 
 describe('camera mode (fake camera, y4m clip)', () => {
-  let harness: BrowserHarness;
-  let browser: Browser;
-  let dir: string;
-
-  beforeAll(async () => {
-    dir = mkdtempSync(join(tmpdir(), 'lumbra-camera-'));
-    harness = await startBrowserHarness();
-    browser = await launchWithFakeCamera(dir);
-  }, 180_000);
-
-  afterAll(async () => {
-    await browser?.close();
-    await harness?.close();
-    rmSync(dir, { recursive: true, force: true });
-  });
+  const camera = useFakeCamera('lumbra-camera-');
 
   it('taps a lit and a shadow patch and estimates, then takes the heading from a shadow', async () => {
-    const { context, page, manifest, errors } = await openCameraMode(browser, harness.baseUrl);
+    const { context, page, manifest, errors } = await openCameraMode(camera.browser, camera.harness.baseUrl);
     const { width, height } = manifest.frames[0]!.camera.intrinsics;
     const box = (await page.locator('#view').boundingBox())!;
     for (const id of ['lit-1', 'shadow-1']) {

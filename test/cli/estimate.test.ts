@@ -6,7 +6,7 @@ import { join } from 'node:path';
 import { parse } from 'csv-parse/sync';
 import pngjs from 'pngjs';
 import { beforeAll, describe, expect, it } from 'vitest';
-import { lumbra } from './cliHarness.js';
+import { lumbra, SPA_WORKED_EXAMPLE_ARGS } from './cliHarness.js';
 
 const dir = mkdtempSync(join(tmpdir(), 'lumbra-cli-'));
 const srgbDecode = (v: number) => (v <= 0.04045 ? v / 12.92 : ((v + 0.055) / 1.055) ** 2.4); // IEC 61966-2-1
@@ -116,20 +116,7 @@ describe('lumbra estimate --image', () => {
       '4,4,24,24',
       '--shadow',
       '36,4,24,24',
-      '--time',
-      '2003-10-17T19:30:30Z',
-      '--lat',
-      '39.742476',
-      '--lon',
-      '-105.1786',
-      '--elevation',
-      '1830.14',
-      '--pressure',
-      '820',
-      '--temperature',
-      '11',
-      '--delta-t',
-      '67',
+      ...SPA_WORKED_EXAMPLE_ARGS,
     ]);
     expect(code).toBe(0);
     expect(JSON.parse(stdout).sun.zenith).toBeCloseTo(50.111622, 6); // NREL SPA worked example

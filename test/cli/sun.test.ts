@@ -4,24 +4,9 @@ import { readFileSync } from 'node:fs';
 import { parse } from 'csv-parse/sync';
 import { describe, expect, it } from 'vitest';
 import { PVLIB_CSV_URL } from '../reference/sunPositionsPvlib.js';
-import { lumbra } from './cliHarness.js';
+import { lumbra, SPA_WORKED_EXAMPLE_ARGS } from './cliHarness.js';
 
-const WORKED = [
-  '--time',
-  '2003-10-17T12:30:30-07:00',
-  '--lat',
-  '39.742476',
-  '--lon',
-  '-105.1786',
-  '--elevation',
-  '1830.14',
-  '--pressure',
-  '820',
-  '--temperature',
-  '11',
-  '--delta-t',
-  '67',
-];
+const WORKED = SPA_WORKED_EXAMPLE_ARGS;
 
 describe('lumbra sun', () => {
   it('gives the NREL worked example (negative longitude unquoted, a zone offset in the time)', async () => {

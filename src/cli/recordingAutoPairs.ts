@@ -6,6 +6,9 @@
  * frames — a frame that cannot be read or a region that leaves the view costs that frame only —
  * and the temporal filter smooths what changes from one frame's proposals to the next.
  *
+ * Planes (the manifest's version 3 `planes`, or --planes) also tell which pixels see a wall, a
+ * box or a bank rather than the ground: those are not proposed (proposePairs' occludersWorld).
+ *
  * Sky visibility: with planes (the manifest's version 3 `planes`, or --planes), each proposed
  * region's V_s is the planes' form factor averaged over the ground its pixels see
  * (src/pairs/regionSkyVisibility.ts, the function tapped patches use); without them, or with
@@ -56,11 +59,16 @@ export function autoFramePairs(
     intrinsics: frame.camera.intrinsics,
     plane,
   };
-  const result = proposePairs({ image, sunDirectionWorld, groundView });
-  const polygons =
-    skyVisibilityFrom === 'tilt'
-      ? []
-      : (manifest.planes ?? []).map((p) => ({ id: p.id, pointsWorld: p.polygon }));
+  // The planes are surfaces as well as occluders: the pixels that see one of them before the
+  // ground are not proposed, whichever source of V is asked for.
+  const planes = (manifest.planes ?? []).map((p) => ({ id: p.id, pointsWorld: p.polygon }));
+  const result = proposePairs({
+    image,
+    sunDirectionWorld,
+    groundView,
+    ...(planes.length > 0 && { occludersWorld: planes }),
+  });
+  const polygons = skyVisibilityFrom === 'tilt' ? [] : planes;
   const skyVisibility = result.proposals.map((p) => ({
     lit: regionSkyVisibility(p.lit, result.analysis, groundView, polygons),
     shadow: regionSkyVisibility(p.shadow, result.analysis, groundView, polygons),

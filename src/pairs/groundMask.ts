@@ -7,12 +7,96 @@
  *   n·(x − p0) = 0 at t = n·(p0 − c)/(n·d), on the ground when t > 0.
  * - homography H (ground x, z ↦ pixels, normalised so w > 0 in front of the camera, as K·[r1 r3 t]
  *   is): the pixel's back-projection q = H⁻¹·[u, v, 1] is a ground point in front when q₃ > 0.
+ * - camera + plane + known planar surfaces (AR planes, a recording's `planes`: walls, boxes, a
+ *   canopy's slab, a bank): the pixel sees the ground only if its ray meets none of them before
+ *   the ground, 0 < t_polygon < t_ground. A wall's face, a box's top or a bank is not the ground
+ *   plane, whatever its colour: its normal (and so n·s and V) is not the ground's, and Eq. 8 would
+ *   read its brightness as the ground's light. Polygons lying in the ground plane (a box's bottom
+ *   face) meet the ray where the ground does and hide nothing.
  *
  * References
  * - Hartley, R. & Zisserman, A. (2004). Multiple View Geometry in Computer Vision, 2nd ed.,
  *   Sec. 6.1 (the projective camera) and Sec. 2.3 (the line at infinity, the horizon).
  */
+import type { OccluderPolygon } from '../geometry/planeSkyVisibility.js';
 import type { GroundView } from './proposal.js';
+
+/** A polygon ready for ray tests: its plane (unit normal n, n·x = offset) and its points in 2D. */
+interface PreparedPolygon {
+  n: [number, number, number];
+  offset: number;
+  /** The two world axes kept when the polygon is projected (the normal's largest axis dropped). */
+  axes: [number, number];
+  xs: Float64Array;
+  ys: Float64Array;
+}
+
+/**
+ * The polygons' planes and 2D outlines, or a sentence when one is malformed. A polygon of no area
+ * hides nothing and is left out. The normal by Newell's method (any planar polygon, either order).
+ */
+export function prepareOccluders(polygons: readonly OccluderPolygon[]): PreparedPolygon[] | string {
+  if (!Array.isArray(polygons)) return 'the occluders must be an array of polygons';
+  const out: PreparedPolygon[] = [];
+  for (const [k, poly] of polygons.entries()) {
+    const pts = poly?.pointsWorld;
+    const name = poly?.id ?? `#${k}`;
+    if (!Array.isArray(pts) || pts.length < 3) return `occluder ${name} needs at least 3 points`;
+    if (!pts.every((p) => Array.isArray(p) && p.length === 3 && p.every(Number.isFinite)))
+      return `occluder ${name} has a point that is not three finite numbers`;
+    let nx = 0;
+    let ny = 0;
+    let nz = 0;
+    for (let i = 0; i < pts.length; i++) {
+      const a = pts[i]!;
+      const b = pts[(i + 1) % pts.length]!;
+      nx += (a[1] - b[1]) * (a[2] + b[2]);
+      ny += (a[2] - b[2]) * (a[0] + b[0]);
+      nz += (a[0] - b[0]) * (a[1] + b[1]);
+    }
+    const len = Math.hypot(nx, ny, nz);
+    if (!(len > 1e-12)) continue;
+    const n: [number, number, number] = [nx / len, ny / len, nz / len];
+    const drop =
+      Math.abs(n[0]) >= Math.abs(n[1]) && Math.abs(n[0]) >= Math.abs(n[2])
+        ? 0
+        : Math.abs(n[1]) >= Math.abs(n[2])
+          ? 1
+          : 2;
+    const axes: [number, number] = drop === 0 ? [1, 2] : drop === 1 ? [2, 0] : [0, 1];
+    out.push({
+      n,
+      offset: n[0] * pts[0]![0] + n[1] * pts[0]![1] + n[2] * pts[0]![2],
+      axes,
+      xs: Float64Array.from(pts, (p) => p[axes[0]]),
+      ys: Float64Array.from(pts, (p) => p[axes[1]]),
+    });
+  }
+  return out;
+}
+
+/** Whether the ray c + t·d meets `poly` at some 0 < t < tMax (crossing-number point-in-polygon test). */
+function hitsBefore(
+  poly: PreparedPolygon,
+  c: readonly number[],
+  d: readonly number[],
+  tMax: number,
+): boolean {
+  const facing = poly.n[0] * d[0]! + poly.n[1] * d[1]! + poly.n[2] * d[2]!;
+  if (facing === 0) return false;
+  const t = (poly.offset - (poly.n[0] * c[0]! + poly.n[1] * c[1]! + poly.n[2] * c[2]!)) / facing;
+  // Relative margin: a polygon in the ground plane meets the ray where the ground does.
+  if (!(t > 0) || !(t < tMax * (1 - 1e-6))) return false;
+  const px = c[poly.axes[0]]! + t * d[poly.axes[0]]!;
+  const py = c[poly.axes[1]]! + t * d[poly.axes[1]]!;
+  const { xs, ys } = poly;
+  let inside = false;
+  for (let i = 0, j = xs.length - 1; i < xs.length; j = i++) {
+    if (ys[i]! > py !== ys[j]! > py && px < ((xs[j]! - xs[i]!) * (py - ys[i]!)) / (ys[j]! - ys[i]!) + xs[i]!)
+      inside = !inside;
+  }
+  return inside;
+}
 
 /** 3×3 inverse, row-major; null when singular or not finite. */
 function invert3(m: readonly number[]): number[] | null {
@@ -49,7 +133,8 @@ function invert3(m: readonly number[]): number[] | null {
 /**
  * 1 where the analysis pixel's centre sees the ground; null when the view is malformed (the caller
  * reports invalid input). `blockPx` full pixels per analysis pixel; the full image is
- * fullWidth × fullHeight (camera intrinsics of another size are scaled to it).
+ * fullWidth × fullHeight (camera intrinsics of another size are scaled to it). `occluders`
+ * (prepareOccluders; camera views only): surfaces that hide the ground behind them.
  */
 export function groundMask(
   view: GroundView,
@@ -58,6 +143,7 @@ export function groundMask(
   blockPx: number,
   fullWidth: number,
   fullHeight: number,
+  occluders: readonly PreparedPolygon[] = [],
 ): Uint8Array | null {
   const mask = new Uint8Array(width * height);
   if (view.kind === 'homography') {
@@ -97,6 +183,8 @@ export function groundMask(
   const cy = m[13]!;
   const cz = m[14]!;
   const lever = nx * (plane.point[0] - cx) + ny * (plane.point[1] - cy) + nz * (plane.point[2] - cz);
+  const centre = [cx, cy, cz];
+  const dir = [0, 0, 0];
   for (let y = 0; y < height; y++) {
     const dy = -((y + 0.5) * blockPx - k.cy * sy) / (k.fy * sy);
     for (let x = 0; x < width; x++) {
@@ -106,7 +194,20 @@ export function groundMask(
       const wy = m[1]! * dx + m[5]! * dy - m[9]!;
       const wz = m[2]! * dx + m[6]! * dy - m[10]!;
       const facing = nx * wx + ny * wy + nz * wz;
-      mask[y * width + x] = facing !== 0 && lever / facing > 0 ? 1 : 0;
+      const tGround = facing !== 0 ? lever / facing : -1;
+      let ground = tGround > 0;
+      if (ground && occluders.length > 0) {
+        dir[0] = wx;
+        dir[1] = wy;
+        dir[2] = wz;
+        for (const poly of occluders) {
+          if (hitsBefore(poly, centre, dir, tGround)) {
+            ground = false;
+            break;
+          }
+        }
+      }
+      mask[y * width + x] = ground ? 1 : 0;
     }
   }
   return mask;

@@ -6,6 +6,7 @@
  * the long side, each analysis pixel the box mean of a `blockPx` × `blockPx` block of the input);
  * "full" pixels belong to the input image.
  */
+import type { OccluderPolygon } from '../geometry/planeSkyVisibility.js';
 import type { Vec3 } from '../math/vec3.js';
 import type { LinearImage } from '../radiometry/linearImage.js';
 import type { PixelRect } from '../radiometry/patchStatistics.js';
@@ -38,6 +39,12 @@ export interface ProposePairsInput {
   groundView?: GroundView;
   /** Only this rectangle (full-resolution pixels) is searched. Default: the whole image. */
   regionOfInterest?: PixelRect;
+  /**
+   * Known planar surfaces other than the ground (AR planes, a recording's `planes`: walls, boxes,
+   * a bank), world frame; needs a `camera` ground view. Pixels whose ray meets one of them before
+   * the ground plane see that surface, not the ground, and are not proposed (groundMask.ts).
+   */
+  occludersWorld?: readonly OccluderPolygon[];
 }
 
 export interface ProposePairsOptions {

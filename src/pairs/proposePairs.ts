@@ -22,7 +22,7 @@ import {
 } from './analysisImage.js';
 import { dot, UP_WORLD } from '../math/vec3.js';
 import { empty, findPairs } from './findPairs.js';
-import { groundMask } from './groundMask.js';
+import { groundMask, prepareOccluders } from './groundMask.js';
 
 /** Fewer analysis pixels than this cannot hold a shadow, its lit surroundings and an erosion. */
 const MIN_ANALYSIS_PIXELS = 16 * 16;
@@ -143,6 +143,14 @@ export function proposePairs(
       geometry,
     );
   let groundOnly: Uint8Array | null = null;
+  const occluders = input.occludersWorld === undefined ? [] : prepareOccluders(input.occludersWorld);
+  if (typeof occluders === 'string') return empty('invalid-input', occluders, geometry);
+  if (occluders.length > 0 && input.groundView?.kind !== 'camera')
+    return empty(
+      'invalid-input',
+      'occluders need a camera ground view (pose, intrinsics and plane): a homography gives no ray to test them against',
+      geometry,
+    );
   if (input.groundView) {
     groundOnly = groundMask(
       input.groundView,
@@ -151,6 +159,7 @@ export function proposePairs(
       blockPx,
       image.width,
       image.height,
+      occluders,
     );
     if (!groundOnly)
       return empty(

@@ -18,6 +18,7 @@ import { logLuminance, type RegionGraph } from './regionGraph.js';
 import { erodeClasses } from './regionMasks.js';
 import { consensusModes, type Consensus, type ShadowEdge } from './shadowEdges.js';
 import { shadowLabels } from './shadowLabels.js';
+import { blockMoves } from './labelBlocks.js';
 import { segment, type LogImages, type Segmentation } from './segmentation.js';
 import { combineMemberProposals, proposedRegion, type MemberProposal } from './ensemble.js';
 
@@ -281,7 +282,14 @@ function memberProposals(
     (e) => Math.hypot(e.step[0] - d[0], e.step[1] - d[1], e.step[2] - d[2]) <= SUPPORT_RADIUS_LOG,
   );
   const truncation = Math.min(0.5, Math.max(0.15, 0.5 * Math.hypot(...d)));
-  const labels = shadowLabels(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation);
+  const labels = blockMoves(
+    seg.graph,
+    shadowLabels(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation),
+    d,
+    supported,
+    Math.log(clipThresholdLinear),
+    truncation,
+  );
   // Per pixel: 2 shadow, 1 lit, 0 no measurement; the erosion of each class keeps pixels away
   // from the shadow's outline (penumbra), from invalid pixels and from the image's edge.
   const classOf = new Uint8Array(n);

@@ -282,9 +282,17 @@ function memberProposals(
     (e) => Math.hypot(e.step[0] - d[0], e.step[1] - d[1], e.step[2] - d[2]) <= SUPPORT_RADIUS_LOG,
   );
   const truncation = Math.min(0.5, Math.max(0.15, 0.5 * Math.hypot(...d)));
-  const labels = blockMoves(
+  const labels = shadowLabels(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation);
+  // The image's shadow mask takes the lower minimum of the labelling's energy that block moves
+  // find (labelBlocks.ts: lit blocks that are the unlabelled rest of a shadow); the pairs keep
+  // ICM's labels, grown region by region from the supported steps. Measured both ways on the 19
+  // shared pairs (docs/auto-pairs.md): pairs from the block labels scored 3.70 mean ΔE00 against
+  // 3.80, but moved by up to 4.7 under a 1-px shift and 2.5 under ±1 code of noise (a whole block
+  // joins a shadow or not), against under 2 from ICM's; the gain did not survive the
+  // perturbations (their means 3.77–3.92 against 3.70–3.90), so the pairs stay as they were.
+  const maskLabels = blockMoves(
     seg.graph,
-    shadowLabels(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation),
+    Uint8Array.from(labels),
     d,
     supported,
     Math.log(clipThresholdLinear),
@@ -297,11 +305,11 @@ function memberProposals(
   for (let p = 0; p < n; p++) {
     const l = seg.labels[p]!;
     if (l < 0) continue;
-    if (labels[l]) {
-      classOf[p] = 2;
+    if (maskLabels[l]) {
       shadowPixels++;
       shadowVotes[p] = shadowVotes[p]! + 1;
-    } else classOf[p] = 1;
+    }
+    classOf[p] = labels[l] ? 2 : 1;
   }
   const interior = erodeClasses(classOf, width, height, opts.erosionPx);
   const found = candidates(seg.graph, labels, supported, d);

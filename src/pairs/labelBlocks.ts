@@ -12,10 +12,13 @@
  * So, after ICM, whole blocks are tried: a block is a connected set of regions of one label whose
  * boundaries are continuous under that label (‖μ_a − μ_b‖ < T, the energy's own truncation: same
  * material, same light), and flipping a block changes only the terms on its outer boundary
- * (inside, every difference is unchanged). A block whose flip lowers E is flipped (the largest
- * decrease first, one at a time, the blocks then rebuilt), and ICM is run again; this repeats
- * until no block lowers E. Every move lowers E, so it ends. The clip rule stays: a block with a
- * region that relit by 1/β* would pass the clip level cannot become shadow.
+ * (inside, every difference is unchanged). A lit block whose flip to shadow lowers E is flipped
+ * (the largest decrease first, one at a time, the blocks then rebuilt), and ICM is run again; this
+ * repeats until no block lowers E. Every move lowers E, so it ends. Only lit blocks are tried: the
+ * failure is a shadow left unfinished, and ICM's shadow labels grew from the supported steps, the
+ * evidence; for a β* that is off, the lowest E can be no shadow at all (on one shared pair every
+ * shadow block flipped to lit), which the modes' search, not the mask, must judge. The clip rule
+ * stays: a block with a region that relit by 1/β* would pass the clip level cannot become shadow.
  *
  * This is the classic remedy for single-site updates (block or cluster moves: Besag 1986, Sec. 3;
  * Swendsen & Wang 1987 build clusters from bonds the same way).
@@ -116,7 +119,8 @@ export function blockMoves(
         }
       }
       const x = labels[s]!;
-      if (x === 0 && members.some((i) => !canBeShadow[i])) continue;
+      // Only lit blocks are tried: ICM's shadow labels grew from the supported steps (evidence).
+      if (x === 1 || members.some((i) => !canBeShadow[i])) continue;
       let delta = 0;
       for (const i of members) {
         for (const { j, w } of nbr[i]!) {

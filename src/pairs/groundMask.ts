@@ -32,10 +32,21 @@ interface PreparedPolygon {
 }
 
 /**
- * The polygons' planes and 2D outlines, or a sentence when one is malformed. A polygon of no area
- * hides nothing and is left out. The normal by Newell's method (any planar polygon, either order).
+ * A polygon whose every corner lies within this of the ground plane is the ground itself (a floor
+ * that AR plane detection reports a centimetre or two off the hit-tested plane, a mat): it hides
+ * nothing. 5 cm: the size of AR planes' position errors (docs/accuracy.md's perturbed planes).
  */
-export function prepareOccluders(polygons: readonly OccluderPolygon[]): PreparedPolygon[] | string {
+const ON_GROUND_M = 0.05;
+
+/**
+ * The polygons' planes and 2D outlines, or a sentence when one is malformed. A polygon of no area
+ * hides nothing and is left out, and so is one lying on `ground` (within ON_GROUND_M of it). The
+ * normal by Newell's method (any planar polygon, either order).
+ */
+export function prepareOccluders(
+  polygons: readonly OccluderPolygon[],
+  ground?: { point: readonly number[]; normal: readonly number[] },
+): PreparedPolygon[] | string {
   if (!Array.isArray(polygons)) return 'the occluders must be an array of polygons';
   const out: PreparedPolygon[] = [];
   for (const [k, poly] of polygons.entries()) {
@@ -56,6 +67,15 @@ export function prepareOccluders(polygons: readonly OccluderPolygon[]): Prepared
     }
     const len = Math.hypot(nx, ny, nz);
     if (!(len > 1e-12)) continue;
+    if (ground) {
+      const [gx, gy, gz] = ground.normal as [number, number, number];
+      const gLen = Math.hypot(gx, gy, gz);
+      const [px, py, pz] = ground.point as [number, number, number];
+      const onGround = pts.every(
+        (q) => Math.abs(gx * (q[0] - px) + gy * (q[1] - py) + gz * (q[2] - pz)) <= ON_GROUND_M * gLen,
+      );
+      if (onGround) continue;
+    }
     const n: [number, number, number] = [nx / len, ny / len, nz / len];
     const drop =
       Math.abs(n[0]) >= Math.abs(n[1]) && Math.abs(n[0]) >= Math.abs(n[2])

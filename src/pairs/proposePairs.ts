@@ -143,7 +143,13 @@ export function proposePairs(
       geometry,
     );
   let groundOnly: Uint8Array | null = null;
-  const occluders = input.occludersWorld === undefined ? [] : prepareOccluders(input.occludersWorld);
+  const occluders =
+    input.occludersWorld === undefined
+      ? []
+      : prepareOccluders(
+          input.occludersWorld,
+          input.groundView?.kind === 'camera' ? input.groundView.plane : undefined,
+        );
   if (typeof occluders === 'string') return empty('invalid-input', occluders, geometry);
   if (occluders.length > 0 && input.groundView?.kind !== 'camera')
     return empty(

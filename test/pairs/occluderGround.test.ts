@@ -80,11 +80,13 @@ describe('proposePairs: known surfaces are not the ground', () => {
     for (let y = 0; y < H; y++)
       for (let x = 0; x < W; x++) if (mask[y * W + x] !== (onTable(x, y) ? 0 : 1)) wrong++;
     expect(wrong).toBe(0);
-    // The same polygon lowered into the ground plane, or lifted above the camera, hides nothing.
-    for (const h of [0, 2]) {
-      const flat = prepareOccluders([
-        { pointsWorld: tableTop.pointsWorld.map(([x, , z]) => [x, h, z] as [number, number, number]) },
-      ]);
+    // The same polygon lowered into the ground plane, or 3 cm above it (a floor that AR places a
+    // little off: it is the ground), or lifted above the camera, hides nothing.
+    for (const h of [0, 0.03, 2]) {
+      const flat = prepareOccluders(
+        [{ pointsWorld: tableTop.pointsWorld.map(([x, , z]) => [x, h, z] as [number, number, number]) }],
+        view.plane,
+      );
       if (typeof flat === 'string') throw new Error(flat);
       expect(groundMask(view, W, H, 1, W, H, flat)!.every((v) => v === 1)).toBe(true);
     }

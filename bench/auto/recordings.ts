@@ -5,16 +5,27 @@
  *
  * Sky visibility: the tapped patches carry the ray-traced V_s of their patch; the automatic pairs
  * know none (the default, V = 1, open ground), and Eq. 8's ratio scales with it ((V' − β·V)/(β·n·s)),
- * so three rows are scored: tapped with the recording's V, tapped with V = 1 (what the automatic
- * pairs know), automatic with V = 1; and, as a diagnostic that isolates the regions from V,
- * automatic with the V of the recording's first pair.
+ * so these rows are scored: tapped with the recording's V, tapped with V = 1, automatic with V = 1
+ * (no planes known); as a diagnostic that isolates the regions from V, automatic with the V of the
+ * recording's first pair; and the way users get it where planes are known (AR, a version 3
+ * recording, --planes): automatic pairs by `estimate --recording --auto`'s own autoFramePairs with
+ * the scene's planes, which both keep the pixels that see a plane out of the proposals and give
+ * each region V = regionSkyVisibility over its ground ("auto, V from planes"), next to the tapped
+ * patches with V from the same planes (how far the planes alone are from the ray-traced V).
+ *
+ * The planes: the committed stills and the sample were written before recording version 3, so
+ * their generator's boxes (and the slope still's bank) come from bench/auto/planes/<name>.json
+ * (bench/auto/scene_planes.py, the generator's own geometry); the canopies' legs and the
+ * courtyard's person and lamp are cylinders and spheres, not planes, and stay out.
  */
 import { existsSync, readFileSync } from 'node:fs';
 import pngjs from 'pngjs';
 import { estimateDaylight } from '../../src/estimate/estimateDaylight.js';
 import type { PairInput } from '../../src/estimate/pairAssessment.js';
 import { readFrameImage, readRecording } from '../../src/node/recordingFiles.js';
+import { autoFramePairs } from '../../src/cli/recordingAutoPairs.js';
 import { proposalsPairInputs } from '../../src/pairs/pairInputs.js';
+import type { RecordingPlane } from '../../src/recording/manifest.js';
 import { proposePairs } from '../../src/pairs/proposePairs.js';
 import { meanRelativeLuminance } from '../../src/radiometry/luminance.js';
 import type { Rgb } from '../../src/radiometry/rgb.js';
@@ -64,10 +75,28 @@ export interface FrameScore {
   tappedV1: number | null;
   auto: number | null;
   autoWithTappedV: number | null;
+  /** With the scene's planes: tapped patches with V from them; automatic pairs as `estimate --recording --auto` makes them. */
+  tappedVPlanes: number | null;
+  autoVPlanes: number | null;
+  /** The same from the best proposal alone. */
+  autoVPlanesBest: number | null;
+  autoPlanesStatus: string;
+  /** Per proposal with planes: its regions' V (lit, shadow). */
+  autoPlanesV: [number, number][];
   proposeMs: number;
   /** Against the generator's mask (sunny frames that have one): IoU with the shadowed ground, share off the ground. */
   maskIoU: number | null;
   maskOffGround: number | null;
+  /** The same for the proposals made with the planes. */
+  maskIoUPlanes: number | null;
+  maskOffGroundPlanes: number | null;
+}
+
+/** The scene's planes (bench/auto/planes, written by scene_planes.py), or the manifest's own. */
+function scenePlanes(name: string): RecordingPlane[] | undefined {
+  const file = new URL(`planes/${name}.json`, import.meta.url).pathname;
+  if (!existsSync(file)) return undefined;
+  return (JSON.parse(readFileSync(file, 'utf8')) as { planes: RecordingPlane[] }).planes;
 }
 
 function ratioError(pairs: PairInput[], sun: Vec3, luminance: number, truth: Rgb): number | null {
@@ -80,6 +109,8 @@ function ratioError(pairs: PairInput[], sun: Vec3, luminance: number, truth: Rgb
 export async function scoreRecording(dir: string, name: string, frameStep = 1): Promise<FrameScore[]> {
   const recording = readRecording(dir);
   const { manifest } = recording;
+  const planes = manifest.planes ?? scenePlanes(name);
+  const withPlanes = planes ? { ...manifest, version: 3 as const, planes } : null;
   const out: FrameScore[] = [];
   for (let index = 0; index < manifest.frames.length; index += frameStep) {
     const frame = manifest.frames[index]!;
@@ -113,9 +144,16 @@ export async function scoreRecording(dir: string, name: string, frameStep = 1): 
       skyVisibilityLit: v?.skyVisibilityLit,
       skyVisibilityShadow: v?.skyVisibilityShadow,
     });
+    const planesAuto = withPlanes ? autoFramePairs(image, withPlanes, frame, sun) : null;
+    const tappedPlanes = withPlanes
+      ? pairMeasurements(samplePatches(image, withPlanes, index, { skyVisibilityFrom: 'planes' })).flatMap(
+          (p) => (p.measurement ? [p.measurement as PairInput] : []),
+        )
+      : [];
     const cloud = typeof truth.cloud_cover === 'number' ? truth.cloud_cover : 0;
     const mask = cloud === 0 ? truthMask(name, index) : null;
     const scores = mask ? maskScores(proposals, mask) : null;
+    const scoresPlanes = mask && planesAuto ? maskScores(planesAuto.result, mask) : null;
     out.push({
       recording: name,
       frame: index,
@@ -126,9 +164,18 @@ export async function scoreRecording(dir: string, name: string, frameStep = 1): 
       tappedV1: ratioError(tappedV1, sun, luminance, trueRatio),
       auto: ratioError(auto, sun, luminance, trueRatio),
       autoWithTappedV: ratioError(autoV, sun, luminance, trueRatio),
+      tappedVPlanes: withPlanes ? ratioError(tappedPlanes, sun, luminance, trueRatio) : null,
+      autoVPlanes: planesAuto ? ratioError(planesAuto.pairs, sun, luminance, trueRatio) : null,
+      autoVPlanesBest: planesAuto
+        ? ratioError(planesAuto.pairs.slice(0, 1), sun, luminance, trueRatio)
+        : null,
+      autoPlanesStatus: planesAuto?.result.status ?? '—',
+      autoPlanesV: planesAuto?.skyVisibility.map((v) => [v.lit.skyVisibility, v.shadow.skyVisibility]) ?? [],
       proposeMs,
       maskIoU: scores?.iou ?? null,
       maskOffGround: scores?.offGround ?? null,
+      maskIoUPlanes: scoresPlanes?.iou ?? null,
+      maskOffGroundPlanes: scoresPlanes?.offGround ?? null,
     });
   }
   return out;

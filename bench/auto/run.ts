@@ -138,9 +138,9 @@ const recordings: FrameScore[] = [
 const pct = (x: number | null) => (x === null ? '—' : `${f(100 * x, 1)} %`);
 console.log('\n## Rendered recordings: E⊥sun/E⊥sky error, worst channel\n');
 console.log(
-  "| recording | frames | auto status | tapped (recording V) | tapped, V = 1 | auto, V = 1 | auto, tapped pair's V |",
+  "| recording | frames | auto status | tapped (recording V) | tapped, V = 1 | auto, V = 1 | auto, tapped pair's V | tapped, V from planes | auto status, planes | **auto, V from planes** |",
 );
-console.log('|---|---:|---|---:|---:|---:|---:|');
+console.log('|---|---:|---|---:|---:|---:|---:|---:|---|---:|');
 const groups = new Map<string, FrameScore[]>();
 for (const r of recordings) {
   const key =
@@ -165,18 +165,39 @@ for (const [key, list] of groups) {
     med(list.map((r) => r.tappedV1)),
     med(list.map((r) => r.auto)),
     med(list.map((r) => r.autoWithTappedV)),
+    med(list.map((r) => r.tappedVPlanes)),
   ];
-  summary[key] = { frames: list.length, statuses, medians: cells };
-  console.log(`| ${key} | ${list.length} | ${statuses.join(', ')} | ${cells.map(pct).join(' | ')} |`);
+  const planesStatuses = [...new Set(list.map((r) => r.autoPlanesStatus))].map(
+    (s) => `${s} ×${list.filter((r) => r.autoPlanesStatus === s).length}`,
+  );
+  const autoPlanes = med(list.map((r) => r.autoVPlanes));
+  summary[key] = {
+    frames: list.length,
+    statuses,
+    planesStatuses,
+    columns: [
+      'tapped',
+      'tappedV1',
+      'auto',
+      'autoWithTappedV',
+      'tappedVPlanes',
+      'autoVPlanes',
+      'autoVPlanesBest',
+    ],
+    medians: [...cells, autoPlanes, med(list.map((r) => r.autoVPlanesBest))],
+  };
+  console.log(
+    `| ${key} | ${list.length} | ${statuses.join(', ')} | ${cells.map(pct).join(' | ')} | ${planesStatuses.join(', ')} | **${pct(autoPlanes)}** |`,
+  );
 }
 console.log(
-  '\n| recording | frames with a generator mask | shadow mask IoU (median) | share of the proposed mask off the ground |\n|---|---:|---:|---:|',
+  '\n| recording | frames with a generator mask | shadow mask IoU (median) | share of the proposed mask off the ground | IoU, planes given | off the ground, planes given |\n|---|---:|---:|---:|---:|---:|',
 );
 for (const [key, list] of groups) {
   const scored = list.filter((r) => r.maskIoU !== null);
   if (scored.length === 0) continue;
   console.log(
-    `| ${key} | ${scored.length} | ${f(median(scored.map((r) => r.maskIoU!)))} | ${pct(median(scored.map((r) => r.maskOffGround!)))} |`,
+    `| ${key} | ${scored.length} | ${f(median(scored.map((r) => r.maskIoU!)))} | ${pct(median(scored.map((r) => r.maskOffGround!)))} | ${f(median(scored.map((r) => r.maskIoUPlanes ?? NaN)))} | ${pct(median(scored.map((r) => r.maskOffGroundPlanes ?? NaN)))} |`,
   );
 }
 console.log(

@@ -12,10 +12,11 @@
  * shadow beside it, so without the planes the table's is the best pair.
  */
 import { describe, expect, it } from 'vitest';
+import { autoFramePairs } from '../../src/cli/recordingAutoPairs.js';
 import { groundMask, prepareOccluders } from '../../src/pairs/groundMask.js';
 import { proposePairs } from '../../src/pairs/proposePairs.js';
 import type { GroundView } from '../../src/pairs/proposal.js';
-import { LOOK_DOWN_FROM_1_5_M } from '../recording/exampleManifest.js';
+import { exampleManifest, LOOK_DOWN_FROM_1_5_M } from '../recording/exampleManifest.js';
 import { CONCRETE, ellipseDistance, renderScene } from './syntheticGround.js';
 
 const W = 480;
@@ -159,5 +160,26 @@ describe('proposePairs: known surfaces are not the ground', () => {
     });
     expect(homography.status).toBe('invalid-input');
     expect(homography.reason).toMatch(/camera ground view/);
+  });
+
+  it("estimate --recording --auto passes a version 3 recording's planes: no pair on the table", () => {
+    const m = exampleManifest();
+    m.frames = [m.frames[0]!];
+    m.frames[0]!.camera.intrinsics = { ...view.intrinsics };
+    const plain = autoFramePairs(scene.image, m, m.frames[0]!, sun);
+    const { width, blockPx } = plain.result.analysis;
+    expect(
+      shareOnTable(plain.result.proposals[0]!.shadow.analysisPixelIndices, width, blockPx),
+    ).toBeGreaterThan(0.9);
+    m.version = 3;
+    m.planes = [
+      { id: 'table-top', orientation: 'horizontal', source: 'test', polygon: tableTop.pointsWorld },
+    ];
+    const withPlanes = autoFramePairs(scene.image, m, m.frames[0]!, sun);
+    expect(withPlanes.result.status).toBe('ok');
+    for (const p of withPlanes.result.proposals) {
+      expect(shareOnTable(p.shadow.analysisPixelIndices, width, blockPx)).toBe(0);
+      expect(shareOnTable(p.lit.analysisPixelIndices, width, blockPx)).toBe(0);
+    }
   });
 });

@@ -3,7 +3,7 @@
  * worker and the controller (autoPairs.ts), and `window.lumbra.auto`. One per app, lent to whichever
  * mode runs: a mode that offers Auto implements `AutoHost` (`AppMode.auto`).
  */
-import type { DaylightEstimate } from '../../../src/index.js';
+import type { DaylightEstimate, PixelRect } from '../../../src/index.js';
 import { AutoPairs, type AutoFrame, type AutoHost, type AutoState } from './autoPairs.js';
 import { PairProposer } from './pairProposer.js';
 import { ProposalOverlay } from './proposalOverlay.js';
@@ -12,8 +12,17 @@ import { ProposalOverlay } from './proposalOverlay.js';
 export interface LumbraAutoApi {
   state: AutoState;
   reason: string;
-  /** The proposals offered or in use: id ('auto-N'), confidence, tapped away or not. */
-  proposals: { id: string; confidence: number; rejected: boolean }[];
+  /**
+   * The proposals offered or in use: id ('auto-N'), confidence, tapped away or not, and the
+   * rectangles each side is measured on (frame pixels; the accepted patches are cast from them).
+   */
+  proposals: {
+    id: string;
+    confidence: number;
+    rejected: boolean;
+    shadowRectPx: PixelRect;
+    litRectPx: PixelRect;
+  }[];
   /** Proposals made, and how many Auto made itself after its pairs stopped counting. */
   proposalCount: number;
   reproposalCount: number;
@@ -104,6 +113,8 @@ export class AutoControl {
       id: p.id,
       confidence: p.confidence,
       rejected: p.rejected,
+      shadowRectPx: { ...p.shadowRectPx },
+      litRectPx: { ...p.litRectPx },
     }));
     api.proposalCount = pairs.proposalCount;
     api.reproposalCount = pairs.reproposalCount;

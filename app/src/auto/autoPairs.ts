@@ -13,7 +13,7 @@
  *
  * Per estimate (`observe`) nothing is allocated: a loop over the estimate's pairs and two counters.
  */
-import type { DaylightEstimate, GroundView, PixelRect, Vec3 } from '../../../src/index.js';
+import type { DaylightEstimate, GroundView, PixelRect, RecordingPlane, Vec3 } from '../../../src/index.js';
 import type { PairProposer } from './pairProposer.js';
 
 /** idle: never pressed; proposing: the worker has the frame; offered: outlines shown, waiting for Accept; on: accepted and watching. */
@@ -42,6 +42,13 @@ export interface AutoFrame {
   height: number;
   sunDirectionWorld: Vec3 | null;
   groundView: GroundView | null;
+  /**
+   * Known planar surfaces, world frame (AR's detected planes, a version 3 recording's `planes`):
+   * with a camera ground view, pixels that see one of them before the ground are not proposed.
+   * The same array object while they have not changed (the proposer sends them on a change only);
+   * absent or null: none known (camera mode).
+   */
+  planesWorld?: readonly RecordingPlane[] | null;
 }
 
 /** What a mode gives Auto. */

@@ -8,8 +8,20 @@
  * One frame at a time: `propose` while one is in flight returns null, so a slow worker never
  * queues frames. Proposing is occasional (the Auto button, a lost patch), never per frame: the
  * page's cost on frames in between is nothing.
+ *
+ * Known planes (AR's detected planes, a version 3 recording's `planes`) change rarely and can be
+ * many (AR: up to 256 polygons of 64 points): the worker keeps the last set it was sent, and a
+ * request carries them only when the mode's array is another object than the one last sent.
  */
-import type { GroundView, PairProposals, PixelRect, Vec3 } from '../../../src/index.js';
+import { occluderPolygonProblem } from '../../../src/geometry/planeSkyVisibility.js';
+import type {
+  GroundView,
+  OccluderPolygon,
+  PairProposals,
+  PixelRect,
+  RecordingPlane,
+  Vec3,
+} from '../../../src/index.js';
 import type { ProposeReply, ProposeRequest } from './proposalMessages.js';
 
 export interface PairProposerOptions {
@@ -40,6 +52,20 @@ export interface ProposalContext {
   sunDirectionWorld?: Vec3 | null;
   /** The camera's view of the ground, in the frame's pixels. */
   groundView?: GroundView | null;
+  /** Known planar surfaces, world frame; the same array while unchanged (autoPairs.ts `AutoFrame`). */
+  planesWorld?: readonly RecordingPlane[] | null;
+}
+
+/**
+ * The planes as proposePairs' occluders. A polygon the sky-visibility code would skip (too few
+ * points, not finite, no area, not planar: occluderPolygonProblem) is left out here too, so one bad
+ * plane of a recording costs that plane, not the proposal (proposePairs refuses malformed input).
+ */
+export function occludersFromPlanes(planes: readonly RecordingPlane[]): OccluderPolygon[] {
+  const out: OccluderPolygon[] = [];
+  for (const p of planes)
+    if (occluderPolygonProblem(p.polygon) === null) out.push({ id: p.id, pointsWorld: p.polygon });
+  return out;
 }
 
 export class PairProposer {
@@ -49,6 +75,8 @@ export class PairProposer {
   private nextId = 0;
   private disposed = false;
   private broken = '';
+  /** The planes array the worker last received (null: none yet, the worker has no occluders). */
+  private sentPlanes: readonly RecordingPlane[] | null = null;
 
   constructor(options: Partial<PairProposerOptions> = {}) {
     this.options = { ...DEFAULT_PAIR_PROPOSER_OPTIONS, ...options };
@@ -107,6 +135,11 @@ export class PairProposer {
           sunDirectionWorld: context.sunDirectionWorld ?? null,
           groundView: context.groundView ?? null,
         };
+        const planes = context.planesWorld ?? null;
+        if (planes !== this.sentPlanes) {
+          request.occludersWorld = planes ? occludersFromPlanes(planes) : [];
+          this.sentPlanes = planes;
+        }
         this.worker.postMessage(request, [bitmap]);
       },
       (error: unknown) =>

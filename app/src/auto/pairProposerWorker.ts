@@ -3,7 +3,8 @@
  * the work image as an ImageBitmap (transferred); the worker draws it onto its own OffscreenCanvas,
  * decodes the sRGB codes to linear into a buffer it keeps (resized only when the size changes),
  * proposes, maps outlines and boxes back to the frame's pixels, and sends the result with its
- * typed arrays transferred (no copy).
+ * typed arrays transferred (no copy). Known planes come only when they changed (proposalMessages.ts):
+ * the worker keeps the last ones and passes them, with a camera ground view, as `occludersWorld`.
  */
 import { CLIP_THRESHOLD_LINEAR_FROM_SRGB } from '../../../src/radiometry/srgb.js';
 import {
@@ -12,6 +13,7 @@ import {
   SRGB8_TO_LINEAR,
   type GroundView,
   type AnalysisGeometry,
+  type OccluderPolygon,
   type LinearImage,
   type PixelRect,
   type PairProposals,
@@ -26,6 +28,8 @@ const worker = self as unknown as { postMessage(message: ProposeReply, transfer:
 let canvas: OffscreenCanvas | null = null;
 let context: OffscreenCanvasRenderingContext2D | null = null;
 let linear = new Float32Array(0);
+/** The known planes last sent (world frame: the work image's scale does not touch them). */
+let occluders: OccluderPolygon[] = [];
 const scratch = { mask: new Uint8Array(0), heights: new Int32Array(0), stack: new Int32Array(0) };
 
 /** The largest rectangle inside `region`, in frame pixels (analysis px × block ÷ scale), or null. */
@@ -110,6 +114,7 @@ function workImage(bitmap: ImageBitmap): LinearImage {
 
 self.onmessage = (event: MessageEvent<ProposeRequest>): void => {
   const { id, bitmap, frameWidth, frameHeight, sunDirectionWorld, groundView } = event.data;
+  if (event.data.occludersWorld) occluders = event.data.occludersWorld;
   const start = performance.now();
   let reply: ProposeReply;
   const transfer: ArrayBuffer[] = [];
@@ -121,6 +126,8 @@ self.onmessage = (event: MessageEvent<ProposeRequest>): void => {
       image,
       ...(sunDirectionWorld && { sunDirectionWorld }),
       ...(groundView && { groundView: scaledGroundView(groundView, sx, sy) }),
+      // Occluders need a camera's rays (a homography has none): without one they are not used.
+      ...(groundView?.kind === 'camera' && occluders.length > 0 && { occludersWorld: occluders }),
     });
     const sampleRectsPx = result.proposals.map((p) => ({
       shadow: sampleRect(p.shadow, result.analysis, 1 / sx, 1 / sy),

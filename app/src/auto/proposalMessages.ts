@@ -3,7 +3,7 @@
  * coordinates in replies are the frame's own (the page's, full resolution), not the work image's:
  * the worker maps them back, so the page uses them as it would a tap's outline.
  */
-import type { GroundView, PairProposals, PixelRect, Vec3 } from '../../../src/index.js';
+import type { GroundView, OccluderPolygon, PairProposals, PixelRect, Vec3 } from '../../../src/index.js';
 
 export interface ProposeRequest {
   id: number;
@@ -16,6 +16,12 @@ export interface ProposeRequest {
   sunDirectionWorld: Vec3 | null;
   /** How the camera sees the ground, in the frame's pixels, or null. */
   groundView: GroundView | null;
+  /**
+   * The known planar surfaces (proposePairs' `occludersWorld`), sent only when they changed since
+   * the last request the worker received ([] when they went away); absent: the worker keeps the
+   * ones it has. They are used with a camera ground view only.
+   */
+  occludersWorld?: OccluderPolygon[];
 }
 
 export interface ProposeReply {

@@ -191,6 +191,8 @@ export class PlaybackMode implements AppMode {
       height: intrinsics.height,
       sunDirectionWorld: [this.sun[0], this.sun[1], this.sun[2]],
       groundView: { kind: 'camera', worldFromCamera, intrinsics, plane: this.manifest.ground_plane },
+      // A version 3 recording's planes (walls, boxes, a bank): what they cover is not ground.
+      planesWorld: this.manifest.planes ?? null,
     };
   }
 

@@ -5,8 +5,10 @@
  * its intrinsics and the hit-tested ground plane. Accepted proposals are cast through that same
  * camera onto that plane (autoPatches.ts) and become discs like tapped ones, each anchored at its
  * centre by `XRFrame.createAnchor` in the next XR frame (anchors need one), else kept fixed.
+ * The detected planes (xrPlanes.ts, the ones that give the patches their V) go with the frame:
+ * what the camera sees of a wall, a table or a box there is not proposed as ground.
  */
-import type { CameraIntrinsics, Vec3 } from '../../../src/index.js';
+import type { CameraIntrinsics, RecordingPlane, Vec3 } from '../../../src/index.js';
 import type { WorldSamplerPatch } from '../../../src/gpu/index.js';
 import type { AutoFrame, AutoHost, AutoProposal } from '../auto/autoPairs.js';
 import { autoWorldPatches, discInQuad } from '../auto/autoPatches.js';
@@ -55,6 +57,8 @@ export class XrAutoPairs {
     groundPoint: Readonly<Vec3>,
     groundNormal: Readonly<Vec3>,
     sun: Readonly<Vec3>,
+    /** The detected planes, world frame: a new array only when they changed (XrPlanes.planes). */
+    planes: readonly RecordingPlane[],
   ): void {
     if (this.wanted) {
       const resolve = this.wanted;
@@ -82,6 +86,7 @@ export class XrAutoPairs {
             height,
             sunDirectionWorld: [sun[0], sun[1], sun[2]],
             groundView: { kind: 'camera', ...view },
+            planesWorld: planes,
           });
         }
       }

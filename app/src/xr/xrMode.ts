@@ -215,6 +215,7 @@ export class XrMode implements AppMode, RecordableMode {
       this.groundPoint,
       this.groundNormal,
       this.sun.directionWorld,
+      this.planes.planes,
     );
     if (pixels) {
       this.recording.frame(nowMs, this.cameraFrame, this.frameNumber);

@@ -1,0 +1,111 @@
+/**
+ * Auto in playback of a version 3 recording with planes: the recording's `planes` reach the
+ * proposer (proposePairs' `occludersWorld`), so no proposal is made on what a frame sees of one.
+ *
+ * The recording: the bundled sample's first three frames (pixels, poses, sun: Mitsuba's), opened
+ * as a folder, its manifest made version 3 with one plane, the low wall of lowWall.ts (0.4 m high,
+ * 1.75 m in front of the first frame's camera, where the proposals fall without planes; the
+ * pictures show paving there). Real: the app's playback, its worker, proposePairs.
+ *
+ * Expected from the geometry (lowWall.ts's ray–rectangle test on the first frame's camera):
+ * without planes the core's proposals on that frame hold thousands of wall pixels; with them, no
+ * pixel of any rectangle Auto measures sees the wall, and all see the ground.
+ */
+import { copyFileSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { tmpdir } from 'node:os';
+import { join } from 'node:path';
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import type { RecordingManifest } from '../../../src/index.js';
+import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
+import { APP_VIEWPORT, appPath, SAMPLE_DIR, sampleManifest, waitForApi } from '../appHarness.js';
+import { plainProposalsOnWall, rectanglesSee, WALL_POLYGON } from './lowWall.js';
+
+const FRAMES = 3;
+
+interface AutoApi {
+  state: string;
+  reason: string;
+  proposals: {
+    id: string;
+    shadowRectPx: { x: number; y: number; w: number; h: number };
+    litRectPx: { x: number; y: number; w: number; h: number };
+  }[];
+}
+
+describe('Auto in playback of a recording with planes', () => {
+  let harness: BrowserHarness;
+  let page: Page;
+  let dir: string;
+  const errors: string[] = [];
+
+  beforeAll(async () => {
+    dir = mkdtempSync(join(tmpdir(), 'lumbra-auto-planes-'));
+    harness = await startBrowserHarness();
+    page = await harness.openPage(appPath({ sky: '8' }), APP_VIEWPORT);
+    page.on('pageerror', (error) => errors.push(error.message));
+    await waitForApi(page, "api.mode === 'playback' && api.frame >= 0");
+  }, 180_000);
+
+  afterAll(async () => {
+    await harness?.close();
+    rmSync(dir, { recursive: true, force: true });
+  });
+
+  it('proposes nothing on what the frame sees of a recording plane', async () => {
+    const plain = await plainProposalsOnWall();
+    console.log(
+      `Auto playback planes: without planes, ${plain.onWall} proposed pixels see the wall (core, frame 0)`,
+    );
+    expect(plain.status).toBe('ok');
+    expect(plain.onWall).toBeGreaterThan(1000);
+
+    const sample = sampleManifest();
+    const manifest: RecordingManifest = {
+      ...sample,
+      version: 3,
+      frames: sample.frames.slice(0, FRAMES),
+      planes: [{ id: 'low-wall', polygon: WALL_POLYGON, orientation: 'vertical', source: 'test' }],
+    };
+    const folder = join(dir, 'planes');
+    mkdirSync(join(folder, 'frames'), { recursive: true });
+    writeFileSync(join(folder, 'recording.json'), JSON.stringify(manifest));
+    for (const f of manifest.frames) copyFileSync(join(SAMPLE_DIR, f.image!), join(folder, f.image!));
+    await page.locator('#open-recording').setInputFiles(folder);
+    await page.waitForFunction(
+      (count) =>
+        new RegExp(`^frame \\d/${count} `).test(document.getElementById('frame-label')!.textContent ?? ''),
+      FRAMES,
+      { timeout: 30_000 },
+    );
+    await page.evaluate(() => {
+      window.lumbra!.pause();
+      window.lumbra!.seek(0);
+    });
+    await waitForApi(page, 'api.frame === 0');
+
+    await page.locator('#auto').click();
+    await waitForApi(
+      page,
+      "api.auto.state === 'offered' || (api.auto.state === 'idle' && api.auto.proposalCount > 0)",
+      120_000,
+    );
+    const offered = await page.evaluate(
+      () => JSON.parse(JSON.stringify((window.lumbra as unknown as { auto: AutoApi }).auto)) as AutoApi,
+    );
+    console.log(`Auto playback planes: ${offered.reason}`);
+    expect(offered.state, offered.reason).toBe('offered');
+    for (const p of offered.proposals)
+      for (const r of [p.shadowRectPx, p.litRectPx]) expect(r.w * r.h, p.id).toBeGreaterThan(0);
+    const seen = rectanglesSee(offered.proposals.flatMap((p) => [p.shadowRectPx, p.litRectPx]));
+    console.log(
+      `Auto playback planes: the measured rectangles' pixels see the ground ${seen.ground}, the wall ${seen.wall}, the sky ${seen.sky}`,
+    );
+    expect(seen.wall).toBe(0);
+    expect(seen.sky).toBe(0);
+    expect(seen.ground).toBeGreaterThan(0);
+    await page.locator('#auto-accept').click();
+    await waitForApi(page, "api.auto.state === 'on'");
+    expect(errors).toEqual([]);
+  }, 240_000);
+});

@@ -33,7 +33,7 @@ export type GroundView =
 export interface ProposePairsInput {
   /** The frame, linear RGB, any size (LinearImage of src/radiometry). */
   image: LinearImage;
-  /** ŝ, unit vector toward the sun, world frame (y up). Used with `groundView`: shadows fall away from it. */
+  /** ŝ, unit vector toward the sun, world frame (y up). A sun at or below the ground plane gives `no-shadow-found`. */
   sunDirectionWorld?: Readonly<Vec3>;
   /** The camera's view of the ground plane; with it, regions off the ground are not proposed. */
   groundView?: GroundView;

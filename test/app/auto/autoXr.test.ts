@@ -13,11 +13,10 @@
  * value under the cloud; 90 % of the clear and covered camera frames estimated (a pair may leave the
  * view and be proposed again); the session ends with the GPU objects freed.
  */
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
+import { describe, expect, it } from 'vitest';
 import { appPath, collectedEstimates, collectEstimates, sampleManifest, waitForApi } from '../appHarness.js';
 import {
-  bundleEmulator,
+  useXrEmulation,
   emulationProgress,
   endSessionAndExpectFreed,
   openEmulatedApp,
@@ -25,40 +24,18 @@ import {
   pavingRatioWithUnitV,
 } from '../xr/xrHarness.js';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
+import { cloudPhase, luminance } from '../sampleCloud.js';
 
-const CLOUD_START_S = 3.0;
-const CLOUD_END_S = 6.6;
-const CLOUD_EDGE_S = 0.6;
-const SETTLE_S = 0.5;
 const VIEWPORT = { width: 480, height: 270 };
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
-const luminance = (c: readonly number[]): number => 0.2126 * c[0]! + 0.7152 * c[1]! + 0.0722 * c[2]!;
-
-function phase(timeS: number): 'clear' | 'covered' | 'edge' {
-  if (timeS < CLOUD_START_S || timeS > CLOUD_END_S + CLOUD_EDGE_S + SETTLE_S) return 'clear';
-  if (timeS > CLOUD_START_S + CLOUD_EDGE_S + SETTLE_S && timeS < CLOUD_END_S) return 'covered';
-  return 'edge';
-}
-
 describe('Auto in AR under WebXR emulation', () => {
-  let harness: BrowserHarness;
-  let emulator: { path: string; remove: () => void };
-
-  beforeAll(async () => {
-    emulator = await bundleEmulator();
-    harness = await startBrowserHarness();
-  }, 180_000);
-
-  afterAll(async () => {
-    await harness?.close();
-    emulator?.remove();
-  });
+  const xr = useXrEmulation();
 
   it('proposes on the camera image, anchors the accepted pairs on the ground, and estimates within tolerance', async () => {
     const { context, page, errors } = await openEmulatedApp(
-      harness,
-      emulator.path,
+      xr.harness,
+      xr.emulatorPath,
       { cameraAccess: true, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
       appPath({
         sky: '8',
@@ -138,7 +115,7 @@ describe('Auto in AR under WebXR emulation', () => {
     for (const e of estimates) {
       const index = progress.cameraLog[e.frame]!;
       const f = manifest.frames[index]!;
-      const p = phase((Date.parse(f.time_utc as string) - t0) / 1000);
+      const p = cloudPhase((Date.parse(f.time_utc as string) - t0) / 1000);
       if (p === 'edge' || index === 0) continue;
       wanted++;
       if (!e.hasEstimate) continue;

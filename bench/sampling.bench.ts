@@ -25,12 +25,15 @@
  * sources and ≥ 30× below naive; no paced callback above 1 ms (p99); no Chromium warning.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import type { Page } from 'playwright-core';
 import { machineDescription, median } from './benchTools.js';
 import { startBrowserHarness, CHROMIUM_ARGS, type BrowserHarness } from '../test/browser/harness.js';
 import type { RecordingManifest } from '../src/recording/manifest.js';
 import type { PhaseResult, SamplingBenchArgs } from './sampling/samplingPage.js';
 import { SOURCE_KINDS, type SourceKind } from './sampling/samplingKinds.js';
+import type { Implementation } from './sampling/samplingPage.js';
+import { exportBaseline } from './sampling/baselineTree.js';
 
 const WIDTH = 1280;
 const HEIGHT = 720;
@@ -46,6 +49,13 @@ const KINDS: readonly SourceKind[] =
         (SOURCE_KINDS as readonly string[]).includes(k),
       ) as SourceKind[])
     : SOURCE_KINDS;
+
+const baselineArg = process.argv.indexOf('--baseline');
+/** `--baseline REF`: the sampler of git revision REF measured beside this tree's (paced, unpaced). */
+const BASELINE = baselineArg > 0 ? exportBaseline(process.argv[baselineArg + 1]!) : null;
+const baselineKindsArg = process.argv.indexOf('--baseline-kinds');
+const BASELINE_KINDS: readonly string[] =
+  baselineKindsArg > 0 ? process.argv[baselineKindsArg + 1]!.split(',') : ['xr-texture'];
 
 const manifest = JSON.parse(
   readFileSync(new URL('../test/fixtures/recordings/tiny/recording.json', import.meta.url), 'utf8'),
@@ -121,6 +131,7 @@ function stats(values: readonly number[]): { median: number; p90: number; p99: n
 
 const sum = (values: readonly number[]): number => values.reduce((a, b) => a + b, 0);
 
+const loadAtStart = loadavg();
 const harness = await startBrowserHarness();
 const rows: Record<string, unknown>[] = [];
 const warningsByPhase: Record<string, string[]> = {};
@@ -167,6 +178,7 @@ try {
   if (!info.crossOriginIsolated)
     throw new Error('the page is not cross-origin isolated: timers would be 100 µs coarse');
   const renderer = info.renderer;
+  if (BASELINE !== null) await call(page, 'loadBaseline', BASELINE.url);
   const empty = await traced(harness, page, 'empty', () =>
     call<PhaseResult>(page, 'runEmpty', FRAMES, 'empty'),
   );
@@ -176,16 +188,17 @@ try {
   const measure = async (
     kind: SourceKind,
     mode: 'paced' | 'unpaced' | 'naive',
+    implementation: Implementation = 'current',
   ): Promise<Record<string, unknown>> => {
-    const label = `${kind}:${mode}`;
+    const label = `${kind}:${mode}${implementation === 'baseline' ? ':baseline' : ''}`;
     currentPhase = `${label}:warm-up`;
     if (mode === 'naive') await call(page, 'runNaive', kind, WARMUP, 'warm-up');
-    else await call(page, 'runPhase', kind, mode, WARMUP, 'warm-up');
     currentPhase = label;
+    // The sampled phases warm up inside runPhase, with the pipeline they measure (untraced label).
     const { result, cpuMs } = await traced(harness, page, label, () =>
       mode === 'naive'
         ? call<PhaseResult>(page, 'runNaive', kind, FRAMES, label)
-        : call<PhaseResult>(page, 'runPhase', kind, mode, FRAMES, label),
+        : call<PhaseResult>(page, 'runPhase', kind, mode, FRAMES, label, WARMUP, implementation),
     );
     const netCpu = cpuMs.map((c) => Math.max(0, c - baseline));
     const sampledFrames = sum(result.sampled);
@@ -196,6 +209,7 @@ try {
     const row = {
       kind,
       mode,
+      implementation: implementation === 'baseline' ? `baseline ${BASELINE!.commit}` : 'current',
       callbacks: result.callbackMs.length,
       sampledFrames,
       wallMs: stats(result.callbackMs),
@@ -217,6 +231,7 @@ try {
       JSON.stringify({
         kind,
         mode,
+        implementation,
         sampled: sampledFrames,
         wallMed: row.wallMs.median,
         wallP99: row.wallMs.p99,
@@ -232,12 +247,17 @@ try {
   };
 
   for (const kind of KINDS) {
-    const paced = await measure(kind, 'paced');
-    const unpaced = await measure(kind, 'unpaced');
+    const withBaseline = BASELINE !== null && BASELINE_KINDS.includes(kind);
+    const sampled: Record<string, unknown>[] = [];
+    // Current and baseline in turn, so that both see the same load.
+    for (const mode of ['paced', 'unpaced'] as const) {
+      sampled.push(await measure(kind, mode));
+      if (withBaseline) sampled.push(await measure(kind, mode, 'baseline'));
+    }
     const naive = await measure(kind, 'naive');
     const naiveCpu = naive['cpuMsPerSampledFrame'] as number | null;
     const naiveWall = naive['wallMsPerSampledFrame'] as number;
-    for (const row of [paced, unpaced]) {
+    for (const row of sampled) {
       const cpu = row['cpuMsPerSampledFrame'] as number | null;
       row['cpuRatioToNaive'] = cpu !== null && naiveCpu !== null ? naiveCpu / cpu : null;
       row['wallRatioToNaive'] = naiveWall / (row['wallMsPerSampledFrame'] as number);
@@ -253,13 +273,15 @@ try {
       );
       row['maxDifferenceToNaiveLinear'] = maxDifference;
     }
-    rows.push(paced, unpaced, naive);
+    rows.push(...sampled, naive);
   }
   currentPhase = 'finish';
   await call(page, 'finish');
   const result = {
     benchmark: 'sampling',
-    command: `node --import tsx bench/sampling.bench.ts --frames ${FRAMES}${kindsArg > 0 ? ` --kinds ${KINDS.join(',')}` : ''}`,
+    command: `node --import tsx bench/sampling.bench.ts ${process.argv.slice(2).join(' ')}`.trim(),
+    loadAverage: { start: loadAtStart, end: loadavg() },
+    baseline: BASELINE,
     machine: machineDescription(),
     browser: `Chromium ${version} (${CHROMIUM_ARGS.join(' ')})`,
     webglRenderer: renderer,

@@ -75,6 +75,8 @@ interface BenchState {
 }
 
 let state: BenchState | null = null;
+/** True while a timed callback's work runs (countGlCalls counts only then). */
+let inCallback = false;
 
 /** A textured frame (gradient + noise), generated here so no megabytes cross the wire. */
 function framePixels(width: number, height: number): Uint8Array {
@@ -206,34 +208,82 @@ function patchesOf(
   return args.patches.map((p) => ({ id: p.id, label: p.label, pair: p.pair, shape: p.shape }));
 }
 
+/** The sampler's implementation a phase uses: this tree's, or a baseline's (`--baseline REF`). */
+export type Implementation = 'current' | 'baseline';
+interface GpuModule {
+  DaylightPipeline: typeof DaylightPipeline;
+  PatchSampler: typeof PatchSampler;
+}
+const implementations: Record<Implementation, GpuModule | null> = {
+  current: { DaylightPipeline, PatchSampler },
+  baseline: null,
+};
+
+/** Loads the baseline's lumbra/gpu (a tree exported under tmp/ by the runner). */
+async function loadBaseline(url: string): Promise<void> {
+  implementations.baseline = (await import(/* @vite-ignore */ url)) as GpuModule;
+}
+
+/** Warm-up: at least this many callbacks, and until this many frames were sampled (JIT, capacity). */
+const WARMUP_SAMPLED_FRAMES = 24;
+const WARMUP_MAX_CALLBACKS = 400;
+
 /**
- * `callbacks` animation frames of one source kind and mode. Each callback is labelled in the
- * trace with `console.timeStamp(label)`, the runner's key to its CPU time.
+ * `callbacks` animation frames of one source kind and mode, after a warm-up of at least
+ * `warmup` callbacks (and WARMUP_SAMPLED_FRAMES sampled frames) with the same pipeline or
+ * sampler, so that what is measured is the steady state: code optimised by the JIT, targets grown
+ * to the frame's size (the first submit's render targets and their synchronous completeness
+ * checks are set-up, not a frame's cost). Each measured callback is labelled in the trace with
+ * `console.timeStamp(label)`, the runner's key to its CPU time.
  */
 async function runPhase(
   kind: SourceKind,
   mode: 'paced' | 'unpaced',
   callbacks: number,
   label: string,
+  warmup = 10,
+  implementation: Implementation = 'current',
 ): Promise<PhaseResult> {
   const s = state!;
+  const gpu = implementations[implementation];
+  if (gpu === null) throw new Error(`the ${implementation} implementation is not loaded`);
   const out = newResult(kind, mode);
-  const onResult = (r: SampleResult): void => keepLast(out, r);
+  let measuring = false;
+  const onResult = (r: SampleResult): void => {
+    if (measuring) keepLast(out, r);
+  };
+  let sampledInWarmUp = 0;
+  const warmedUp = (n: number): boolean =>
+    n >= WARMUP_MAX_CALLBACKS || (n >= warmup && sampledInWarmUp >= WARMUP_SAMPLED_FRAMES);
   if (mode === 'paced') {
-    const pipeline = new DaylightPipeline({
+    const pipeline = new gpu.DaylightPipeline({
       gl: s.gl,
       patches: patchesOf(s.args),
       sunDirectionWorld: [0, 1, 0],
     });
-    pipeline.addEventListener('sample', (e) => keepLast(out, e.result));
+    pipeline.addEventListener('sample', (e) => onResult(e.result));
     try {
       let n = 0;
       await animationLoop(() => {
+        const wanted = pipeline.wantsFrame;
+        if (wanted) upload(kind);
+        pipeline.processFrame(wanted ? s.frame : null);
+        if (wanted) sampledInWarmUp++;
+        return warmedUp(++n);
+      });
+      const waited0 = pipeline.sampler.waitedResults;
+      const dropped0 = pipeline.sampler.droppedResults;
+      const busy0 = pipeline.gpuBusyFrames;
+      measuring = true;
+      n = 0;
+      await animationLoop(() => {
+        inCallback = true;
         const t0 = performance.now();
         const wanted = pipeline.wantsFrame;
         if (wanted) upload(kind);
         pipeline.processFrame(wanted ? s.frame : null);
         out.callbackMs.push(performance.now() - t0);
+        inCallback = false;
         out.sampled.push(wanted ? 1 : 0);
         console.timeStamp(label);
         return ++n >= callbacks;
@@ -243,24 +293,42 @@ async function runPhase(
         await new Promise((r) => requestAnimationFrame(r));
         pipeline.processFrame(null);
       }
-      out.waitedResults = pipeline.sampler.waitedResults;
-      out.droppedResults = pipeline.sampler.droppedResults;
-      out.gpuBusyFrames = pipeline.gpuBusyFrames;
+      out.waitedResults = pipeline.sampler.waitedResults - waited0;
+      out.droppedResults = pipeline.sampler.droppedResults - dropped0;
+      out.gpuBusyFrames = pipeline.gpuBusyFrames - busy0;
     } finally {
       pipeline.dispose();
     }
     return out;
   }
-  const sampler = new PatchSampler(s.gl);
+  const sampler = new gpu.PatchSampler(s.gl);
   sampler.setPatches(patchesOf(s.args));
   try {
     let n = 0;
     await animationLoop(() => {
+      upload(kind);
+      sampler.submit(s.frame);
+      sampler.poll(onResult);
+      sampledInWarmUp++;
+      return warmedUp(++n);
+    });
+    // Unpaced, the warm-up leaves the GPU behind: let it catch up so each phase starts alike.
+    for (let i = 0; i < 200 && sampler.framesInFlight > 0; i++) {
+      await new Promise((r) => requestAnimationFrame(r));
+      sampler.poll(onResult);
+    }
+    const waited0 = sampler.waitedResults;
+    const dropped0 = sampler.droppedResults;
+    measuring = true;
+    n = 0;
+    await animationLoop(() => {
+      inCallback = true;
       const t0 = performance.now();
       upload(kind);
       sampler.submit(s.frame);
       sampler.poll(onResult);
       out.callbackMs.push(performance.now() - t0);
+      inCallback = false;
       out.sampled.push(1);
       console.timeStamp(label);
       return ++n >= callbacks;
@@ -269,8 +337,8 @@ async function runPhase(
       await new Promise((r) => requestAnimationFrame(r));
       sampler.poll(onResult);
     }
-    out.waitedResults = sampler.waitedResults;
-    out.droppedResults = sampler.droppedResults;
+    out.waitedResults = sampler.waitedResults - waited0;
+    out.droppedResults = sampler.droppedResults - dropped0;
   } finally {
     sampler.dispose();
   }
@@ -345,5 +413,41 @@ function finish(): void {
 }
 
 const w = window as unknown as { scenarios: unknown; __pageReady: boolean };
-w.scenarios = { prepare, runPhase, runNaive, runEmpty, finish };
+w.scenarios = { prepare, loadBaseline, runPhase, runNaive, runEmpty, finish };
 w.__pageReady = true;
+
+/**
+ * The GL calls of one phase, counted by name (bench/sampling-profile.ts): every method of the
+ * context is wrapped for the phase (on the instance; the prototype is untouched) and unwrapped
+ * after. The counts are per callback.
+ */
+async function countGlCalls(
+  kind: SourceKind,
+  mode: 'paced' | 'unpaced',
+  callbacks: number,
+  implementation: Implementation = 'current',
+): Promise<{ perCallback: Record<string, number>; sampled: number }> {
+  const gl = state!.gl as unknown as Record<string, unknown>;
+  const counts: Record<string, number> = {};
+  const names: string[] = [];
+  for (const name of Object.getOwnPropertyNames(WebGL2RenderingContext.prototype)) {
+    const descriptor = Object.getOwnPropertyDescriptor(WebGL2RenderingContext.prototype, name);
+    if (!descriptor || typeof descriptor.value !== 'function' || name === 'constructor') continue;
+    const original = descriptor.value as (...a: unknown[]) => unknown;
+    names.push(name);
+    gl[name] = (...a: unknown[]): unknown => {
+      if (inCallback) counts[name] = (counts[name] ?? 0) + 1;
+      return original.apply(gl, a);
+    };
+  }
+  try {
+    const out = await runPhase(kind, mode, callbacks, 'count', 10, implementation);
+    const sampled = out.sampled.reduce((a, b) => a + b, 0);
+    const perCallback: Record<string, number> = {};
+    for (const [name, n] of Object.entries(counts)) perCallback[name] = n / callbacks;
+    return { perCallback, sampled };
+  } finally {
+    for (const name of names) delete gl[name];
+  }
+}
+(w.scenarios as Record<string, unknown>).countGlCalls = countGlCalls;

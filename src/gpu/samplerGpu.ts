@@ -58,6 +58,9 @@ export function missingExtensions(gl: WebGL2RenderingContext): string[] {
   return REQUIRED_EXTENSIONS.filter((name) => gl.getExtension(name) === null);
 }
 
+// The per-patch passes draw with the block viewport (rankSearch): it must cover every patch.
+if (BLOCKS_PER_ROW < MAX_PATCHES) throw new Error('lumbra/gpu: BLOCKS_PER_ROW must be ≥ MAX_PATCHES');
+
 /** Read-back slots: enough for two read-backs in flight while the next one is issued. */
 export const READBACK_SLOTS = 3;
 /** Rows of the pack target: the results of two frames, read back together. */
@@ -299,7 +302,7 @@ export class SamplerGpu {
     gl.bindBuffer(gl.PIXEL_UNPACK_BUFFER, null);
     gl.pixelStorei(gl.UNPACK_FLIP_Y_WEBGL, false);
     gl.pixelStorei(gl.UNPACK_PREMULTIPLY_ALPHA_WEBGL, false);
-    gl.pixelStorei(gl.UNPACK_ALIGNMENT, 4);
+    // UNPACK_ALIGNMENT is left as found: an RGBA32F row (16 bytes a texel) meets any alignment.
     gl.pixelStorei(gl.UNPACK_ROW_LENGTH, 0);
     gl.pixelStorei(gl.UNPACK_SKIP_ROWS, 0);
     gl.pixelStorei(gl.UNPACK_SKIP_PIXELS, 0);
@@ -324,24 +327,29 @@ export class SamplerGpu {
 
   /**
    * One rank search: SEARCH_LEVELS levels of block counts and per-patch selection, the search
-   * interval ping-ponging between two textures on the `search` unit, then the value.
+   * interval ping-ponging between two textures on the `search` unit (the active unit throughout
+   * runFrame, so one bindTexture a level), then the value. Per-patch passes draw with the block
+   * passes' viewport (one viewport call for all): their targets are MAX_PATCHES × 1, so the
+   * fragments outside them are clipped, and those of patches ≥ the patch count find no block
+   * rows (PARAMS_GLSL) and are never read.
    */
-  private rankSearch(search: RankSearch, result: RenderTarget, patchCount: number, blockRows: number): void {
+  private rankSearch(search: RankSearch, result: RenderTarget, blockRows: number): void {
     const gl = this.gl;
     for (let level = 0; level < SEARCH_LEVELS; level++) {
-      if (level > 0) {
-        gl.activeTexture(gl.TEXTURE0 + UNIT.search);
-        gl.bindTexture(gl.TEXTURE_2D, this.search[(level - 1) % 2]!.textures[0]!);
-      }
+      if (level > 0) gl.bindTexture(gl.TEXTURE_2D, this.search[(level - 1) % 2]!.textures[0]!);
       this.draw(level === 0 ? search.countFirst : search.count, this.blockC!, BLOCKS_PER_ROW, blockRows);
-      this.draw(level === 0 ? search.selectFirst : search.select, this.search[level % 2]!, patchCount, 1);
+      this.draw(
+        level === 0 ? search.selectFirst : search.select,
+        this.search[level % 2]!,
+        BLOCKS_PER_ROW,
+        blockRows,
+      );
     }
-    gl.activeTexture(gl.TEXTURE0 + UNIT.search);
+    // Still bound to the search unit after this: the last level's interval, which no later pass
+    // renders into (the next search's first level writes the other texture, then binds afresh).
     gl.bindTexture(gl.TEXTURE_2D, this.search[(SEARCH_LEVELS - 1) % 2]!.textures[0]!);
     this.draw(search.value, this.blockValue!, BLOCKS_PER_ROW, blockRows);
-    this.draw(search.result, result, patchCount, 1);
-    // Unbound again, so that no later pass that renders into a search texture samples it.
-    gl.bindTexture(gl.TEXTURE_2D, null);
+    this.draw(search.result, result, BLOCKS_PER_ROW, blockRows);
   }
 
   /**
@@ -351,6 +359,11 @@ export class SamplerGpu {
   beginFrame(input: FramePassInput): void {
     // Unknown: another renderer or the tracker may have set it.
     this.viewportWidth = this.viewportHeight = -1;
+    // The last frame's tiles become the previous ones; this frame's go to the other target
+    // (bound here with the rest: the tiles pass renders into a target the pack pass reads).
+    const previous = this.frameTiles!;
+    this.frameTiles = this.previousFrameTiles!;
+    this.previousFrameTiles = previous;
     this.bindState(input.frameTexture, input.trackState);
     this.uploadParams(input.paramTexels);
   }
@@ -371,21 +384,17 @@ export class SamplerGpu {
       this.setViewport(ATLAS_WIDTH, this.atlasRows);
       gl.useProgram(this.gather.program);
       gl.drawArraysInstanced(gl.TRIANGLES, 0, 6, patchCount);
+      // From here to the robust sums every pass draws with the block viewport (rankSearch says why).
       this.draw(this.blockSum, this.blockA!, BLOCKS_PER_ROW, blockRows);
-      this.draw(this.moments, this.momentsA, patchCount, 1);
-      this.rankSearch(this.medianSearch, this.center, patchCount, blockRows);
-      this.rankSearch(this.madSearch, this.scale, patchCount, blockRows);
+      this.draw(this.moments, this.momentsA, BLOCKS_PER_ROW, blockRows);
+      gl.activeTexture(gl.TEXTURE0 + UNIT.search);
+      this.rankSearch(this.medianSearch, this.center, blockRows);
+      this.rankSearch(this.madSearch, this.scale, blockRows);
       this.draw(this.robustBlockSum, this.blockB!, BLOCKS_PER_ROW, blockRows);
     }
-    // The last frame's tiles become the previous ones; this frame's go to the other target.
-    const previous = this.frameTiles!;
-    this.frameTiles = this.previousFrameTiles!;
-    this.previousFrameTiles = previous;
-    this.bindUnit(UNIT.frameTiles, this.frameTiles.textures[0]!);
-    this.bindUnit(UNIT.previousFrameTiles, previous.textures[0]!);
     this.draw(
       this.frameTilesProgram,
-      this.frameTiles,
+      this.frameTiles!,
       Math.ceil(input.frameWidth / FRAME_TILE),
       Math.ceil(input.frameHeight / FRAME_TILE),
     );

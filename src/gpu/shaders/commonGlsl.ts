@@ -9,7 +9,8 @@
 
 /**
  * `paramAt(i)`: texel i of the per-frame parameter texture (layout in gpuLayout.ts).
- * `patchBlockRows(p)`: the rows [x, y) of the block-sum textures that hold patch p's atlas rows.
+ * `patchBlockRows(p)`: the rows [x, y) of the block-sum textures that hold patch p's atlas rows;
+ * none for p ≥ the frame's patch count (a per-patch pass drawn wider than the patches: samplerGpu.ts).
  */
 export const PARAMS_GLSL = /* glsl */ `
 uniform sampler2D uParams;
@@ -17,6 +18,7 @@ vec4 paramAt(int i) {
   return texelFetch(uParams, ivec2(i % PARAM_TEXTURE_WIDTH, i / PARAM_TEXTURE_WIDTH), 0);
 }
 ivec2 patchBlockRows(int p) {
+  if (p >= int(paramAt(PARAM_FRAME).z)) return ivec2(0);
   vec4 rowsOf = paramAt(PARAM_LAYOUT + p);
   return ivec2(int(rowsOf.x) / BLOCK_HEIGHT, (int(rowsOf.x) + int(rowsOf.y)) / BLOCK_HEIGHT);
 }

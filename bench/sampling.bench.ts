@@ -83,14 +83,18 @@ async function call<T>(page: Page, name: string, ...args: unknown[]): Promise<T>
   ) as Promise<T>;
 }
 
-/** Runs `phase` under a Chromium trace; returns its result and each labelled callback's CPU ms. */
+/**
+ * Runs `phase` under a Chromium trace; returns its result, each labelled callback's CPU ms, and
+ * the CPU ms of the main thread's other tasks from the phase's first labelled callback to its
+ * last (message events — a worker's replies —, timers, the browser's own work).
+ */
 async function traced<T>(
   harness: BrowserHarness,
   page: Page,
   label: string,
   phase: () => Promise<T>,
-): Promise<{ result: T; cpuMs: number[] }> {
-  await harness.browser.startTracing(page, { categories: ['devtools.timeline'] });
+): Promise<{ result: T; cpuMs: number[]; otherTasksCpuMs: number }> {
+  await harness.browser.startTracing(page, { categories: ['devtools.timeline', 'toplevel'] });
   const result = await phase();
   const buffer = await harness.browser.stopTracing();
   const { traceEvents } = JSON.parse(buffer.toString('utf8')) as { traceEvents: TraceEvent[] };
@@ -108,10 +112,28 @@ async function traced<T>(
   );
   const cpuMs: number[] = [];
   for (const f of frames) {
-    if (stamps.some((s) => s.pid === f.pid && s.tid === f.tid && s.ts >= f.ts && s.ts <= f.ts + (f.dur ?? 0)))
+    if (
+      stamps.some((s) => s.pid === f.pid && s.tid === f.tid && s.ts >= f.ts && s.ts <= f.ts + (f.dur ?? 0))
+    ) {
       cpuMs.push(f.tdur! / 1000);
+    }
   }
-  return { result, cpuMs };
+  const start = Math.min(...stamps.map((s) => s.ts));
+  const end = Math.max(...stamps.map((s) => s.ts));
+  const within = (outer: TraceEvent, inner: TraceEvent): boolean =>
+    inner.pid === outer.pid &&
+    inner.tid === outer.tid &&
+    inner.ts >= outer.ts &&
+    inner.ts <= outer.ts + (outer.dur ?? 0);
+  let otherTasksCpuMs = 0;
+  for (const task of traceEvents) {
+    if (task.name !== 'ThreadControllerImpl::RunTask' || task.ph !== 'X' || !onMain(task)) continue;
+    if (task.tdur === undefined || task.ts < start || task.ts > end) continue;
+    // Tasks that hold an animation-frame callback are the callbacks' (counted above).
+    if (frames.some((f) => within(task, f))) continue;
+    otherTasksCpuMs += task.tdur / 1000;
+  }
+  return { result, cpuMs, otherTasksCpuMs };
 }
 
 function quantile(values: readonly number[], q: number): number {
@@ -183,6 +205,8 @@ try {
     call<PhaseResult>(page, 'runEmpty', FRAMES, 'empty'),
   );
   const baseline = median(empty.cpuMs);
+  /** The main thread's other tasks per callback with nothing running (the browser's own). */
+  const emptyOtherTasksPerCallback = empty.otherTasksCpuMs / Math.max(1, empty.cpuMs.length);
 
   /** One phase's row: per-callback wall and CPU statistics, per-sampled-frame means, warnings. */
   const measure = async (
@@ -195,7 +219,7 @@ try {
     if (mode === 'naive') await call(page, 'runNaive', kind, WARMUP, 'warm-up');
     currentPhase = label;
     // The sampled phases warm up inside runPhase, with the pipeline they measure (untraced label).
-    const { result, cpuMs } = await traced(harness, page, label, () =>
+    const { result, cpuMs, otherTasksCpuMs } = await traced(harness, page, label, () =>
       mode === 'naive'
         ? call<PhaseResult>(page, 'runNaive', kind, FRAMES, label)
         : call<PhaseResult>(page, 'runPhase', kind, mode, FRAMES, label, WARMUP, implementation),
@@ -218,6 +242,10 @@ try {
       sampledCallbackCpuMs: sampledCpu.length > 0 ? stats(sampledCpu) : null,
       wallMsPerSampledFrame: sum(result.callbackMs) / Math.max(1, sampledFrames),
       cpuMsPerSampledFrame: netCpu.length > 0 ? sum(netCpu) / Math.max(1, sampledFrames) : null,
+      // The main thread's tasks outside the callbacks (a worker's replies), less an idle page's.
+      otherTasksCpuMsPerSampledFrame:
+        Math.max(0, otherTasksCpuMs - emptyOtherTasksPerCallback * result.callbackMs.length) /
+        Math.max(1, sampledFrames),
       tracedCallbacks: cpuMs.length,
       results: result.results,
       waitedResults: result.waitedResults,
@@ -238,6 +266,7 @@ try {
         cpuMed: row.cpuMs?.median,
         cpuP99: row.cpuMs?.p99,
         cpuPerFrame: row.cpuMsPerSampledFrame,
+        otherPerFrame: row.otherTasksCpuMsPerSampledFrame,
         sampledCpuMed: row.sampledCallbackCpuMs?.median,
         waited: row.waitedResults,
         warnings: row.warnings,
@@ -287,6 +316,7 @@ try {
     webglRenderer: renderer,
     resolution: `${WIDTH}×${HEIGHT}`,
     emptyCallbackCpuMs: baseline,
+    emptyOtherTasksCpuMsPerCallback: emptyOtherTasksPerCallback,
     method:
       'Same page, same pixels, same run; per source kind three phases of ' +
       `${FRAMES} animation-frame callbacks after ${WARMUP} of warm-up. paced: DaylightPipeline.wantsFrame decides, then upload + processFrame (a callback that is not wanted only polls). ` +

@@ -2,6 +2,7 @@
 export const SOURCE_KINDS = [
   'xr-texture',
   'video',
+  'video-worker',
   'video-frame',
   'image-bitmap',
   'typed-array',

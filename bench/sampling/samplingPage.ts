@@ -8,6 +8,9 @@
  * Sources (all 8-bit sRGB RGBA, rows top-down, the same pixels):
  * - `xr-texture`: a texture already on the GPU (a WebXR camera image): no upload at all;
  * - `video`: a playing `HTMLVideoElement` (a canvas's captureStream), uploaded with texSubImage2D;
+ * - `video-worker`: the same video, sampled in a worker (WorkerPatchSampler): the page makes a
+ *   `new VideoFrame(video)` and posts it, transferred; upload, passes and read-back are the
+ *   worker's (the naive way for it is the video's: upload on the page, readPixels, JS);
  * - `video-frame`: a WebCodecs `VideoFrame` of that video, uploaded with texSubImage2D;
  * - `image-bitmap`: an `ImageBitmap` (what the app's recordings decode to);
  * - `typed-array`: a `Uint8Array` (a frame decoded off the main thread and transferred);
@@ -25,6 +28,7 @@ import { PatchSampler } from '../../src/gpu/patchSampler.js';
 import { createSamplerFrame, FrameUploader, type SamplerFrame } from '../../src/gpu/samplerFrame.js';
 import type { SampleResult } from '../../src/gpu/sampleResult.js';
 import type { LinearImage } from '../../src/radiometry/linearImage.js';
+import { WorkerPatchSampler } from '../../src/gpu/workerSampler.js';
 import { meanRelativeLuminance } from '../../src/radiometry/luminance.js';
 import { patchStatistics } from '../../src/radiometry/patchStatistics.js';
 import { CLIP_THRESHOLD_LINEAR_FROM_SRGB, SRGB8_TO_LINEAR } from '../../src/radiometry/srgb.js';
@@ -167,6 +171,7 @@ function upload(kind: SourceKind): void {
       s.uploader.uploadPixels(s.pixels, width, height, s.frame);
       return;
     case 'video':
+    case 'video-worker': // its naive way: the page's upload of the video
       s.uploader.upload(s.video, width, height, s.frame);
       return;
     case 'video-frame':
@@ -244,6 +249,7 @@ async function runPhase(
   warmup = 10,
   implementation: Implementation = 'current',
 ): Promise<PhaseResult> {
+  if (kind === 'video-worker') return runWorkerPhase(mode, callbacks, label, warmup);
   const s = state!;
   const gpu = implementations[implementation];
   if (gpu === null) throw new Error(`the ${implementation} implementation is not loaded`);
@@ -341,6 +347,71 @@ async function runPhase(
     out.droppedResults = sampler.droppedResults - dropped0;
   } finally {
     sampler.dispose();
+  }
+  return out;
+}
+
+/**
+ * `video-worker`: WorkerPatchSampler. Paced: poll, and when it wants a frame, `new VideoFrame(video)`
+ * and submit (transferred; the worker closes it). Unpaced: every callback makes and posts one.
+ * The results' messages arrive outside the callbacks: the runner counts those tasks too.
+ */
+async function runWorkerPhase(
+  mode: 'paced' | 'unpaced',
+  callbacks: number,
+  label: string,
+  warmup: number,
+): Promise<PhaseResult> {
+  const s = state!;
+  const out = newResult('video-worker', mode);
+  const worker = new WorkerPatchSampler();
+  let measuring = false;
+  const onResult = (r: SampleResult): void => {
+    if (measuring) keepLast(out, r);
+  };
+  let timestamp = 0;
+  const step = (): boolean => {
+    worker.poll(onResult);
+    if (mode === 'paced' && !worker.wantsFrame) return false;
+    worker.submit(s.frame, new VideoFrame(s.video, { timestamp: timestamp++ }));
+    return true;
+  };
+  try {
+    await worker.ready;
+    worker.setPatches(patchesOf(s.args));
+    let n = 0;
+    let sampledInWarmUp = 0;
+    await animationLoop(() => {
+      if (step()) sampledInWarmUp++;
+      n++;
+      return n >= WARMUP_MAX_CALLBACKS || (n >= warmup && sampledInWarmUp >= WARMUP_SAMPLED_FRAMES);
+    });
+    for (let i = 0; i < 400 && worker.framesInFlight > 0; i++) {
+      await new Promise((r) => requestAnimationFrame(r));
+      worker.poll(onResult);
+    }
+    const waited0 = worker.waitedResults;
+    const dropped0 = worker.droppedResults;
+    measuring = true;
+    n = 0;
+    await animationLoop(() => {
+      inCallback = true;
+      const t0 = performance.now();
+      const sampled = step();
+      out.callbackMs.push(performance.now() - t0);
+      inCallback = false;
+      out.sampled.push(sampled ? 1 : 0);
+      console.timeStamp(label);
+      return ++n >= callbacks;
+    });
+    for (let i = 0; i < 400 && worker.framesInFlight > 0; i++) {
+      await new Promise((r) => requestAnimationFrame(r));
+      worker.poll(onResult);
+    }
+    out.waitedResults = worker.waitedResults - waited0;
+    out.droppedResults = worker.droppedResults - dropped0;
+  } finally {
+    worker.dispose();
   }
   return out;
 }

@@ -28,6 +28,14 @@ export {
   type WorldSamplerPatch,
 } from './samplerPatch.js';
 export type { PatchResult, SampleResult } from './sampleResult.js';
+
+// The same sampler in a worker (OffscreenCanvas WebGL2): the page only hands over VideoFrames.
+export {
+  WorkerPatchSampler,
+  type WorkerFrameImage,
+  type WorkerPatchSamplerOptions,
+  type WorkerSamplerStatus,
+} from './workerSampler.js';
 export { MAX_PATCHES } from './gpuLayout.js';
 export { REQUIRED_EXTENSIONS, missingExtensions } from './samplerGpu.js';
 

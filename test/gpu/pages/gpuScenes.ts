@@ -11,6 +11,7 @@ import type { SamplerCamera } from '../../../src/gpu/patchFootprint.js';
 import { EXPOSURE_SCENARIOS } from './exposureScenes.js';
 import { FRAME_PATH_SCENARIOS } from './framePathScenes.js';
 import { PIPELINE_SCENARIOS } from './pipelineScenes.js';
+import { WORKER_SCENARIOS } from './workerScenes.js';
 import {
   bytesFromBase64,
   copyResult,
@@ -100,7 +101,13 @@ async function sampleFrames(args: SampleFramesArgs): Promise<SampleFramesResult>
 }
 
 try {
-  publishScenarios({ sampleFrames, ...PIPELINE_SCENARIOS, ...EXPOSURE_SCENARIOS, ...FRAME_PATH_SCENARIOS });
+  publishScenarios({
+    sampleFrames,
+    ...PIPELINE_SCENARIOS,
+    ...EXPOSURE_SCENARIOS,
+    ...FRAME_PATH_SCENARIOS,
+    ...WORKER_SCENARIOS,
+  });
 } catch (error) {
   reportPageError(error);
 }

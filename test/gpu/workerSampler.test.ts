@@ -1,0 +1,83 @@
+/**
+ * WorkerPatchSampler (the sampler in a worker, on an OffscreenCanvas context of its own) gives
+ * PatchSampler's results on the page for the same frames, in headless Chromium (real WebGL2 on
+ * SwiftShader in both threads, no mocks): the three frames of the tiny fixture recording as
+ * VideoFrames of bitmaps, then two VideoFrames of a playing video element showing frame 0 (the
+ * camera path: `new VideoFrame(video)`, YUV, uploaded in the worker). Both threads run the same
+ * shaders on the same pixels, so the figures must agree to float32 rounding (1e-6 relative);
+ * the patches' visibility, the frames' order, tags and times must be identical, and the worker
+ * paced itself (no result waited for the GPU, none overwritten).
+ */
+import { describe, expect, it } from 'vitest';
+import type { SampleResult } from '../../src/gpu/sampleResult.js';
+import type { BothWaysArgs, BothWaysResult } from './pages/workerScenes.js';
+import { gpuTestPage, loadTinyFixture, runScenario, toBase64 } from './gpuTestTools.js';
+
+const { manifest, images, patches } = loadTinyFixture();
+const page = gpuTestPage();
+const RELATIVE = 1e-6;
+
+function expectClose(worker: number, inPage: number, label: string): void {
+  if (Number.isNaN(inPage)) {
+    expect(worker, label).toBeNaN();
+    return;
+  }
+  expect(Math.abs(worker - inPage), `${label}: worker ${worker}, page ${inPage}`).toBeLessThanOrEqual(
+    RELATIVE * Math.max(1e-3, Math.abs(inPage)),
+  );
+}
+
+function compare(worker: SampleResult, inPage: SampleResult): void {
+  const at = `frame ${inPage.frame}`;
+  expect(worker.frame, at).toBe(inPage.frame);
+  expect(worker.tag, at).toBe(inPage.tag);
+  expect(worker.timeUtcMs, at).toBe(inPage.timeUtcMs);
+  expectClose(worker.frameMeanLuminance, inPage.frameMeanLuminance, `${at} Ȳ`);
+  expect(worker.framePixelCount, at).toBe(inPage.framePixelCount);
+  expectClose(worker.exposureChange, inPage.exposureChange, `${at} exposure change`);
+  inPage.patches.forEach((p, i) => {
+    const w = worker.patches[i]!;
+    const label = `${at} ${p.id}`;
+    expect(w.visibility, label).toBe(p.visibility);
+    expect(w.usable, label).toBe(p.usable);
+    expectClose(w.medianLuminance, p.medianLuminance, `${label} median`);
+    expectClose(w.madLuminance, p.madLuminance, `${label} MAD`);
+    const s = w.statistics,
+      t = p.statistics;
+    expect(s.pixelCount, label).toBe(t.pixelCount);
+    expect(s.validPixelCount, label).toBe(t.validPixelCount);
+    expect(s.robustPixelCount, label).toBe(t.robustPixelCount);
+    expectClose(s.clippedFraction, t.clippedFraction, `${label} clipped`);
+    for (let c = 0; c < 3; c++) {
+      expectClose(s.mean[c]!, t.mean[c]!, `${label} mean[${c}]`);
+      expectClose(s.robustMean[c]!, t.robustMean[c]!, `${label} robustMean[${c}]`);
+    }
+  });
+}
+
+describe('WorkerPatchSampler', () => {
+  it('gives the page sampler’s results for the same VideoFrames (bitmaps and a playing video)', async () => {
+    const args: BothWaysArgs = {
+      patches,
+      frames: manifest.frames.map((f, i) => ({
+        width: images[i]!.width,
+        height: images[i]!.height,
+        pixels: toBase64(images[i]!.data),
+        camera: { worldFromCamera: f.camera.world_from_camera, intrinsics: f.camera.intrinsics },
+      })),
+      videoFrames: 2,
+    };
+    const out = await runScenario<BothWaysResult>(page(), 'sampleBothWays', args);
+    const frames = manifest.frames.length + 2;
+    expect(out.page).toHaveLength(frames);
+    expect(out.worker).toHaveLength(frames);
+    expect(out.workerRenderer).toMatch(/SwiftShader|ANGLE/);
+    // The fixture's frames are measured (not all off screen): the comparison compares something.
+    expect(out.page[0]!.patches.every((p) => p.usable)).toBe(true);
+    expect(out.page[0]!.patches[0]!.statistics.validPixelCount).toBeGreaterThan(50);
+    expect(out.page[manifest.frames.length]!.patches.every((p) => p.usable)).toBe(true);
+    for (let i = 0; i < frames; i++) compare(out.worker[i]!, out.page[i]!);
+    expect(out.workerWaited).toBe(0);
+    expect(out.workerDropped).toBe(0);
+  }, 180_000);
+});

@@ -75,7 +75,8 @@ export class XrAutoPairs {
             plane: { point: [...groundPoint] as Vec3, normal: [...groundNormal] as Vec3 },
           };
           this.view = view;
-          // createImageBitmap copies the ImageData when it is called (in this frame's microtasks).
+          // The proposer's createImageBitmap takes the frame in this frame's microtasks, before the
+          // readout's next read closes it (xrCameraReadout.ts).
           resolve({
             source: image,
             width,

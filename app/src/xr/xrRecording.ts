@@ -135,8 +135,8 @@ export class XrRecording {
     if (!recorder || !source || !recorder.wantsFrame(timeS)) return;
     const image = this.readout.read(source, camera.frame.width, camera.frame.height);
     if (!image) return;
-    // createImageBitmap copies an ImageData when called (HTML: "set imageBitmap's bitmap data to
-    // image's image data"), so the buffer may be read into again next frame.
+    // The encoder's createImageBitmap takes the VideoFrame when called (HTML: the bitmap data is
+    // set from the source in the call), so the readout may close it and read again next frame.
     const gps = this.gpsPending; // the fix goes on the first frame kept
     if (
       recorder.addFrame(image, timeS, camera.camera.worldFromCamera, camera.camera.intrinsics, {

@@ -12,6 +12,7 @@
  */
 import type { CameraIntrinsics } from '../recording/manifest.js';
 import type { PinholeCamera } from '../geometry/camera.js';
+import { PresentedFrames } from './presentedFrames.js';
 import { createSamplerFrame, FrameUploader, type SamplerFrame } from './samplerFrame.js';
 
 export interface FrameSource {
@@ -24,29 +25,18 @@ export interface FrameSource {
   dispose?(): void;
 }
 
-type VideoWithFrameCallback = HTMLVideoElement & {
-  requestVideoFrameCallback?(callback: () => void): number;
-  cancelVideoFrameCallback?(handle: number): void;
-};
-
 /**
  * A playing `HTMLVideoElement` (camera mode), uploaded into a texture (texSubImage2D of the
  * element: the browser's own path, a GPU copy where its frames are on the GPU) only when there is
- * a new frame: `requestVideoFrameCallback` says when one was presented (a 30 fps camera under a
- * 60 Hz loop is uploaded 30 times a second, not 60); without it, when `currentTime` moved. The
+ * a new frame (PresentedFrames: `requestVideoFrameCallback`, a 30 fps camera under a 60 Hz loop is
+ * uploaded 30 times a second, not 60; without it, when `currentTime` moved). The
  * pipeline asks only for frames it will sample (`wantsFrame`), so a frame it would leave out is
  * not uploaded either.
  */
 export class VideoFrameSource implements FrameSource {
   private readonly uploader: FrameUploader;
   private readonly frame = createSamplerFrame();
-  private fresh = true;
-  private lastTimeS = Number.NaN;
-  private callbackHandle = -1;
-  private readonly onPresented = (): void => {
-    this.fresh = true;
-    this.callbackHandle = (this.video as VideoWithFrameCallback).requestVideoFrameCallback!(this.onPresented);
-  };
+  private readonly presented: PresentedFrames;
 
   /** `camera`: a fixed pose and intrinsics, if the patches are in world coordinates (tests, tripods). */
   constructor(
@@ -56,29 +46,19 @@ export class VideoFrameSource implements FrameSource {
   ) {
     this.uploader = new FrameUploader(gl);
     this.frame.camera = camera;
-    const v = video as VideoWithFrameCallback;
-    if (typeof v.requestVideoFrameCallback === 'function')
-      this.callbackHandle = v.requestVideoFrameCallback(this.onPresented);
+    this.presented = new PresentedFrames(video);
   }
 
   nextFrame(): SamplerFrame | null {
     const video = this.video;
-    // HAVE_CURRENT_DATA: there is a frame to show.
-    if (video.readyState < 2 || video.videoWidth === 0 || video.videoHeight === 0) return null;
-    if (this.callbackHandle >= 0) {
-      if (!this.fresh) return null;
-    } else if (video.currentTime === this.lastTimeS) return null;
-    this.fresh = false;
-    this.lastTimeS = video.currentTime;
+    if (!this.presented.takeNew()) return null;
     this.uploader.upload(video, video.videoWidth, video.videoHeight, this.frame);
     this.frame.timeUtcMs = Date.now();
     return this.frame;
   }
 
   dispose(): void {
-    if (this.callbackHandle >= 0)
-      (this.video as VideoWithFrameCallback).cancelVideoFrameCallback?.(this.callbackHandle);
-    this.callbackHandle = -1;
+    this.presented.dispose();
     this.uploader.dispose();
   }
 }

@@ -48,6 +48,7 @@ export {
   type SamplerFrame,
 } from './samplerFrame.js';
 export { VideoFrameSource, intrinsicsFromProjection, type FrameSource } from './frameSource.js';
+export { PresentedFrames } from './presentedFrames.js';
 export type { SamplerCamera } from './patchFootprint.js';
 
 // The events of the sampler and the pipeline.

@@ -23,6 +23,7 @@
  */
 import type { CameraIntrinsics, RecordingFrame, RecordingGps, Vec3 } from '../../../src/index.js';
 import type { EstimateEvent, ImageSamplerPatch, SamplerFrame } from '../../../src/gpu/index.js';
+import { PresentedFrames } from '../../../src/gpu/index.js';
 import type { AppContext, AppMode } from '../appMode.js';
 import type { AutoHost } from '../auto/autoPairs.js';
 import { autoImagePatches } from '../auto/autoPatches.js';
@@ -74,7 +75,8 @@ export class CameraMode implements AppMode, RecordableMode {
   private readonly intrinsics: CameraIntrinsics;
   private readonly worldFromCamera = new Array<number>(16).fill(0);
   private readonly point: Vec3 = [0, 0, 0];
-  private lastVideoTime = -1;
+  /** New camera frames (requestVideoFrameCallback; currentTime where it is missing). */
+  private readonly presented: PresentedFrames;
   private frameNumber = 0;
   private readonly startMs = performance.now();
   private pitchDownDeg = DEFAULT_PITCH_DOWN_DEG;
@@ -139,6 +141,7 @@ export class CameraMode implements AppMode, RecordableMode {
     private readonly fixedTimeMs: number | null,
   ) {
     this.gps = location.gps ?? undefined;
+    this.presented = new PresentedFrames(video);
     this.nowUtcMs = utcClock(fixedTimeMs);
     const width = video.videoWidth;
     const height = video.videoHeight;
@@ -192,8 +195,9 @@ export class CameraMode implements AppMode, RecordableMode {
       this.app.view.rig.setSunDirectionWorld(d[0], d[1], d[2]);
     }
     this.updatePose();
-    if (video.readyState < 2 || video.currentTime === this.lastVideoTime) return null;
-    this.lastVideoTime = video.currentTime;
+    // A new camera frame only (requestVideoFrameCallback): a live stream's currentTime moves with
+    // the clock, so checking it re-uploaded the same frame on every animation frame in between.
+    if (!this.presented.takeNew()) return null;
     const { width, height } = this.intrinsics;
     if (video.videoWidth !== width || video.videoHeight !== height) return null; // rotated: patches no longer fit
     // One upload for the picture and the measurement (the pipeline samples it once a pair is tapped).
@@ -393,6 +397,7 @@ export class CameraMode implements AppMode, RecordableMode {
   dispose(): void {
     this.attachRecorder(null);
     this.heading.dispose();
+    this.presented.dispose();
     window.removeEventListener('deviceorientation', this.onOrientation);
     for (const track of this.stream.getTracks()) track.stop();
     this.video.remove();

@@ -12,6 +12,7 @@ import { EXPOSURE_SCENARIOS } from './exposureScenes.js';
 import { FRAME_PATH_SCENARIOS } from './framePathScenes.js';
 import { PIPELINE_SCENARIOS } from './pipelineScenes.js';
 import { WORKER_SCENARIOS } from './workerScenes.js';
+import { PRESENTED_FRAMES_SCENARIOS } from './presentedFramesScenes.js';
 import {
   bytesFromBase64,
   copyResult,
@@ -107,6 +108,7 @@ try {
     ...EXPOSURE_SCENARIOS,
     ...FRAME_PATH_SCENARIOS,
     ...WORKER_SCENARIOS,
+    ...PRESENTED_FRAMES_SCENARIOS,
   });
 } catch (error) {
   reportPageError(error);

@@ -247,6 +247,11 @@ try {
         Math.max(0, otherTasksCpuMs - emptyOtherTasksPerCallback * result.callbackMs.length) /
         Math.max(1, sampledFrames),
       tracedCallbacks: cpuMs.length,
+      // Wall ms of the sampled callbacks' parts (samplingPage.ts PhaseResult), medians.
+      partsWallMedianMs:
+        result.pollMs.length > 0
+          ? { poll: median(result.pollMs), upload: median(result.uploadMs), submit: median(result.submitMs) }
+          : null,
       results: result.results,
       waitedResults: result.waitedResults,
       droppedResults: result.droppedResults,
@@ -267,6 +272,7 @@ try {
         cpuP99: row.cpuMs?.p99,
         cpuPerFrame: row.cpuMsPerSampledFrame,
         otherPerFrame: row.otherTasksCpuMsPerSampledFrame,
+        parts: row.partsWallMedianMs,
         sampledCpuMed: row.sampledCallbackCpuMs?.median,
         waited: row.waitedResults,
         warnings: row.warnings,

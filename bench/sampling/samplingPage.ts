@@ -52,6 +52,14 @@ export interface PhaseResult {
   callbackMs: number[];
   /** Per callback: 1 when it uploaded and submitted (or, naive, measured) a frame. */
   sampled: number[];
+  /**
+   * Paced and unpaced, per sampled callback, wall ms of its parts: the poll (results delivered:
+   * read-back copy, estimate, filter, events), the upload, and the submit (footprints, passes,
+   * read-back issue).
+   */
+  pollMs: number[];
+  uploadMs: number[];
+  submitMs: number[];
   /** Results delivered, read with a wait (fence unsignalled when due), overwritten unpolled. */
   results: number;
   waitedResults: number;
@@ -192,6 +200,9 @@ function newResult(kind: PhaseResult['kind'], mode: PhaseResult['mode']): PhaseR
     mode,
     callbackMs: [],
     sampled: [],
+    pollMs: [],
+    uploadMs: [],
+    submitMs: [],
     results: 0,
     waitedResults: 0,
     droppedResults: 0,
@@ -286,10 +297,18 @@ async function runPhase(
         inCallback = true;
         const t0 = performance.now();
         const wanted = pipeline.wantsFrame;
+        const t1 = performance.now();
         if (wanted) upload(kind);
+        const t2 = performance.now();
         pipeline.processFrame(wanted ? s.frame : null);
-        out.callbackMs.push(performance.now() - t0);
+        const t3 = performance.now();
+        out.callbackMs.push(t3 - t0);
         inCallback = false;
+        if (wanted) {
+          out.pollMs.push(t1 - t0);
+          out.uploadMs.push(t2 - t1);
+          out.submitMs.push(t3 - t2);
+        }
         out.sampled.push(wanted ? 1 : 0);
         console.timeStamp(label);
         return ++n >= callbacks;
@@ -331,10 +350,16 @@ async function runPhase(
       inCallback = true;
       const t0 = performance.now();
       upload(kind);
+      const t1 = performance.now();
       sampler.submit(s.frame);
+      const t2 = performance.now();
       sampler.poll(onResult);
-      out.callbackMs.push(performance.now() - t0);
+      const t3 = performance.now();
+      out.callbackMs.push(t3 - t0);
       inCallback = false;
+      out.uploadMs.push(t1 - t0);
+      out.submitMs.push(t2 - t1);
+      out.pollMs.push(t3 - t2);
       out.sampled.push(1);
       console.timeStamp(label);
       return ++n >= callbacks;

@@ -47,6 +47,7 @@ import type { SampleResult } from './sampleResult.js';
 import type { SamplerFrame } from './samplerFrame.js';
 import type { PatchVisibility, SamplerPatch } from './samplerPatch.js';
 import { TypedEventEmitter, type TypedEvent } from './typedEvents.js';
+import { WorkerPatchSampler } from './workerSampler.js';
 
 /** What the pipeline drives: a `DaylightRig` (lumbra/three), or anything with its `setDaylight`. */
 export interface DaylightTarget {
@@ -71,7 +72,15 @@ export type PipelineEstimateOptions = Pick<
 >;
 
 export interface DaylightPipelineOptions {
-  gl: WebGL2RenderingContext;
+  /** The context the sampler runs on (the page's); not needed with `workerSampler`. */
+  gl?: WebGL2RenderingContext;
+  /**
+   * Sample in a worker instead (WorkerPatchSampler, its options its own; the pipeline owns and
+   * disposes it): each frame handed to processFrame then carries its pixels as `frame.image` (a
+   * VideoFrame or ImageBitmap, transferred; `frame.texture` unused), and the page's cost of a
+   * frame is that image and one message.
+   */
+  workerSampler?: WorkerPatchSampler;
   /** In lit/shadow pairs; a pair with one patch so far is sampled, not estimated (samplePairs.ts). */
   patches: readonly SamplerPatch[];
   /**
@@ -158,7 +167,8 @@ export type DaylightPipelineEventMap = {
 };
 
 export class DaylightPipeline extends TypedEventEmitter<DaylightPipelineEventMap> {
-  readonly sampler: PatchSampler;
+  /** The sampler: on the page (PatchSampler) or in a worker (WorkerPatchSampler). */
+  readonly sampler: PatchSampler | WorkerPatchSampler;
   readonly filter: DaylightFilter;
   readonly sampleEveryNthFrame: number;
   /** The estimate of the last frame that had one measured pair at least (null before; reused: copy what you keep). */
@@ -239,7 +249,9 @@ export class DaylightPipeline extends TypedEventEmitter<DaylightPipelineEventMap
     if (!Number.isInteger(k) || k < 1)
       throw new RangeError(`sampleEveryNthFrame must be a positive integer, got ${k}`);
     this.sampleEveryNthFrame = k;
-    this.sampler = new PatchSampler(options.gl, options.sampler);
+    if (options.workerSampler) this.sampler = options.workerSampler;
+    else if (options.gl) this.sampler = new PatchSampler(options.gl, options.sampler);
+    else throw new TypeError('lumbra/gpu: DaylightPipeline needs a gl context or a workerSampler');
     try {
       this.sampler.setPatches(options.patches);
       this.pairs = new SamplePairs(this.sampler.patches);
@@ -358,8 +370,7 @@ export class DaylightPipeline extends TypedEventEmitter<DaylightPipelineEventMap
    * processFrame.
    */
   get wantsFrame(): boolean {
-    if (this.state === 'disposed' || this.state === 'context-lost' || this.sampler.gl.isContextLost())
-      return false;
+    if (this.state === 'disposed' || this.state === 'context-lost' || this.samplerLost()) return false;
     if (!this.polled) {
       this.sampler.poll(this.onResult);
       this.polled = true;
@@ -377,24 +388,50 @@ export class DaylightPipeline extends TypedEventEmitter<DaylightPipelineEventMap
    * still busy with the frames in flight (pacing: the frame is left out, never queued, so this
    * call never waits for the GPU; `gpuBusyFrames` counts them). Every submitted frame's result
    * is delivered by a later call. Call once per animation frame if you run your own loop.
+   * With a worker sampler the frame's `image` is taken in every case (sent, or closed here) and
+   * `frame.image` set to null.
    */
   processFrame(frame: SamplerFrame | null): FrameOutcome {
+    const outcome = this.process(frame);
+    if (outcome !== 'submitted' && frame?.image) {
+      frame.image.close();
+      frame.image = null;
+    }
+    return outcome;
+  }
+
+  private process(frame: SamplerFrame | null): FrameOutcome {
     this.checkLive();
-    if (this.state === 'context-lost' || this.sampler.gl.isContextLost()) return 'context-lost';
+    if (this.state === 'context-lost' || this.samplerLost()) return 'context-lost';
     if (!this.polled) this.sampler.poll(this.onResult);
     this.polled = false;
-    if (frame === null || frame.texture === null) return 'no-frame';
+    const sampler = this.sampler;
+    const inWorker = sampler instanceof WorkerPatchSampler;
+    if (frame === null || (inWorker ? !frame.image : frame.texture === null)) return 'no-frame';
     if (this.pairs.completeCount === 0) return 'no-pair';
     if (this.framesSeen++ % this.sampleEveryNthFrame !== 0) return 'not-nth';
-    if (!this.sampler.wantsFrame) {
+    if (!sampler.wantsFrame) {
       this.gpuBusyFrames++;
       // This k-th frame was not sampled: the next one may be.
       this.framesSeen--;
       return 'gpu-busy';
     }
-    this.sampler.submit(frame);
-    this.resetState?.();
+    if (inWorker) {
+      sampler.submit(frame, frame.image!);
+      frame.image = null;
+    } else {
+      sampler.submit(frame);
+      this.resetState?.();
+    }
     return 'submitted';
+  }
+
+  /** The sampler's context is lost (the page's: asked at once; the worker's: as it reported). */
+  private samplerLost(): boolean {
+    const sampler = this.sampler;
+    return sampler instanceof WorkerPatchSampler
+      ? sampler.status === 'context-lost'
+      : sampler.gl.isContextLost();
   }
 
   /** Stops, frees the sampler's GPU resources and the source, and drops every listener. */

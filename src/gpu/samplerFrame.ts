@@ -41,6 +41,11 @@ export interface SamplerFrame {
   timeUtcMs: number;
   /** The caller's label for the frame (a recording frame's index, a counter), returned with the result; −1: none. */
   tag: number;
+  /**
+   * For a pipeline that samples in a worker (DaylightPipeline `workerSampler`): the frame's
+   * pixels, e.g. `new VideoFrame(video)`, handed over (transferred or closed) by processFrame.
+   */
+  image?: VideoFrame | ImageBitmap | null;
 }
 
 export function createSamplerFrame(): SamplerFrame {

@@ -6,11 +6,12 @@
  * camera path: `new VideoFrame(video)`, YUV, uploaded in the worker). Both threads run the same
  * shaders on the same pixels, so the figures must agree to float32 rounding (1e-6 relative);
  * the patches' visibility, the frames' order, tags and times must be identical, and the worker
- * paced itself (no result waited for the GPU, none overwritten).
+ * paced itself (no result waited for the GPU, none overwritten). A DaylightPipeline with a
+ * `workerSampler` gives the page pipeline's estimates (raw and filtered) for the same frames.
  */
 import { describe, expect, it } from 'vitest';
 import type { SampleResult } from '../../src/gpu/sampleResult.js';
-import type { BothWaysArgs, BothWaysResult } from './pages/workerScenes.js';
+import type { BothWaysArgs, BothWaysResult, PipelineEstimateLog } from './pages/workerScenes.js';
 import { gpuTestPage, loadTinyFixture, runScenario, toBase64 } from './gpuTestTools.js';
 
 const { manifest, images, patches } = loadTinyFixture();
@@ -79,5 +80,33 @@ describe('WorkerPatchSampler', () => {
     for (let i = 0; i < frames; i++) compare(out.worker[i]!, out.page[i]!);
     expect(out.workerWaited).toBe(0);
     expect(out.workerDropped).toBe(0);
+  }, 180_000);
+
+  it('drives a DaylightPipeline to the page pipeline’s estimates', async () => {
+    const args: BothWaysArgs = {
+      patches,
+      frames: manifest.frames.map((f, i) => ({
+        width: images[i]!.width,
+        height: images[i]!.height,
+        pixels: toBase64(images[i]!.data),
+        camera: { worldFromCamera: f.camera.world_from_camera, intrinsics: f.camera.intrinsics },
+      })),
+      videoFrames: 0,
+    };
+    const out = await runScenario<{ page: PipelineEstimateLog[]; worker: PipelineEstimateLog[] }>(
+      page(),
+      'pipelineBothWays',
+      args,
+    );
+    expect(out.page).toHaveLength(manifest.frames.length);
+    expect(out.worker.map((e) => [e.tag, e.status])).toEqual(out.page.map((e) => [e.tag, e.status]));
+    expect(out.page[0]!.status).toBe('ok');
+    out.page.forEach((p, i) => {
+      const w = out.worker[i]!;
+      for (const key of ['sunIrradiance', 'skyIrradiance', 'filteredSun', 'filteredSky'] as const) {
+        expect(w[key]).toHaveLength(p[key].length);
+        p[key].forEach((v, c) => expectClose(w[key][c]!, v, `frame ${p.tag} ${key}[${c}]`));
+      }
+    });
   }, 180_000);
 });

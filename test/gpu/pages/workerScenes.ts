@@ -4,6 +4,7 @@
  * showing one of them), sampled both ways; the results come back as plain data for the test to
  * compare. Every wait is for a condition (results in, `wantsFrame`, a presented video frame).
  */
+import { DaylightPipeline, type EstimateEvent } from '../../../src/gpu/daylightPipeline.js';
 import { PatchSampler } from '../../../src/gpu/patchSampler.js';
 import { createSamplerFrame, FrameUploader } from '../../../src/gpu/samplerFrame.js';
 import type { SamplerPatch } from '../../../src/gpu/samplerPatch.js';
@@ -163,4 +164,97 @@ async function sampleBothWays(args: BothWaysArgs): Promise<BothWaysResult> {
   }
 }
 
-export const WORKER_SCENARIOS = { sampleBothWays };
+export interface PipelineEstimateLog {
+  tag: number;
+  status: string;
+  sunIrradiance: number[];
+  skyIrradiance: number[];
+  filteredSun: number[];
+  filteredSky: number[];
+}
+
+/**
+ * Two DaylightPipelines on the same frames (VideoFrames of bitmaps of `args.frames`, each frame
+ * handed to both): one sampling on the page, one with a WorkerPatchSampler; their estimate events.
+ */
+async function pipelineBothWays(
+  args: BothWaysArgs,
+): Promise<{ page: PipelineEstimateLog[]; worker: PipelineEstimateLog[] }> {
+  const { canvas, gl } = createContext();
+  const sun: [number, number, number] = [0.3, 0.8, 0.52];
+  const onPage = new DaylightPipeline({ gl, patches: args.patches, sunDirectionWorld: sun });
+  const inWorker = new DaylightPipeline({
+    workerSampler: new WorkerPatchSampler(),
+    patches: args.patches,
+    sunDirectionWorld: sun,
+  });
+  const uploader = new FrameUploader(gl);
+  const pageFrame = createSamplerFrame();
+  const workerFrame = createSamplerFrame();
+  const logOf = (into: PipelineEstimateLog[]) => (e: EstimateEvent) =>
+    void into.push({
+      tag: e.tag,
+      status: e.sample.status,
+      sunIrradiance: e.estimate ? [...e.estimate.sunIrradiance] : [],
+      skyIrradiance: e.estimate ? [...e.estimate.skyIrradiance] : [],
+      filteredSun: [...e.filtered.sunIrradiance],
+      filteredSky: [...e.filtered.skyIrradiance],
+    });
+  const page: PipelineEstimateLog[] = [];
+  const worker: PipelineEstimateLog[] = [];
+  onPage.addEventListener('estimate', logOf(page));
+  inWorker.addEventListener('estimate', logOf(worker));
+  try {
+    await (inWorker.sampler as WorkerPatchSampler).ready;
+    for (const [i, f] of args.frames.entries()) {
+      const data = new ImageData(
+        new Uint8ClampedArray(bytesFromBase64(f.pixels).buffer as ArrayBuffer),
+        f.width,
+        f.height,
+      );
+      const bitmap = await createImageBitmap(data, {
+        premultiplyAlpha: 'none',
+        colorSpaceConversion: 'none',
+      });
+      const image = new VideoFrame(bitmap, { timestamp: i });
+      bitmap.close();
+      for (const frame of [pageFrame, workerFrame]) {
+        frame.camera = f.camera;
+        frame.tag = i;
+        frame.timeUtcMs = 1_700_000_000_000 + i;
+        frame.width = f.width;
+        frame.height = f.height;
+      }
+      // Each pipeline takes its frame when it wants one (pacing): wait for both, then hand over.
+      // (wantsFrame polls: read once per processFrame, the null ones in between included.)
+      await until(
+        () => inWorker.wantsFrame && onPage.wantsFrame,
+        () => {
+          inWorker.processFrame(null);
+          onPage.processFrame(null);
+        },
+      );
+      workerFrame.image = image.clone();
+      inWorker.processFrame(workerFrame);
+      uploader.upload(image, f.width, f.height, pageFrame);
+      image.close();
+      onPage.processFrame(pageFrame);
+      await nextFrame();
+    }
+    await until(
+      () => page.length >= args.frames.length && worker.length >= args.frames.length,
+      () => {
+        onPage.processFrame(null);
+        inWorker.processFrame(null);
+      },
+    );
+    return { page, worker };
+  } finally {
+    inWorker.dispose();
+    onPage.dispose();
+    uploader.dispose();
+    destroyContext(canvas, gl);
+  }
+}
+
+export const WORKER_SCENARIOS = { sampleBothWays, pipelineBothWays };

@@ -310,6 +310,27 @@ try {
     }
     rows.push(...sampled, naive);
   }
+  // A sampler's start: constructor, first and second submit (medians of 5, in turn with the baseline).
+  currentPhase = 'start';
+  const startRuns: Record<string, { constructMs: number; firstSubmitMs: number; secondSubmitMs: number }[]> =
+    {
+      current: [],
+      ...(BASELINE !== null && { baseline: [] }),
+    };
+  for (let round = 0; round < 5; round++)
+    for (const implementation of Object.keys(startRuns) as Implementation[])
+      startRuns[implementation]!.push(await call(page, 'firstSubmits', implementation));
+  const samplerStart = Object.fromEntries(
+    Object.entries(startRuns).map(([implementation, runs]) => [
+      implementation,
+      {
+        constructMs: median(runs.map((r) => r.constructMs)),
+        firstSubmitMs: median(runs.map((r) => r.firstSubmitMs)),
+        secondSubmitMs: median(runs.map((r) => r.secondSubmitMs)),
+      },
+    ]),
+  );
+  console.log(JSON.stringify({ samplerStart }));
   currentPhase = 'finish';
   await call(page, 'finish');
   const result = {
@@ -329,6 +350,7 @@ try {
       'unpaced: every callback uploads, PatchSampler.submit, poll. naive: every callback uploads, readPixels of the whole frame, lumbra CPU path (sRGB table, projectPatch, patchStatistics, meanRelativeLuminance). ' +
       'Wall: performance.now() around the callback body (cross-origin isolated, 5 µs). CPU: main-thread thread time, trace tdur of FireAnimationFrame, less the median of empty callbacks. ' +
       'Per sampled frame: the phase total / frames sampled. SwiftShader renders on the CPU, on the same 2 vCPUs as the main thread, which inflates every main-thread wall time here.',
+    samplerStartWallMs: samplerStart,
     warningsByPhase,
     rows,
   };

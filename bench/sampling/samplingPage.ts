@@ -441,6 +441,39 @@ async function runWorkerPhase(
   return out;
 }
 
+/**
+ * A sampler's start on the page: the constructor (programs, targets, warm-up draws), then its first
+ * and second submits of the xr-texture frame on the next animation frames (wall ms). The first
+ * submit grows the targets to the frame's size.
+ */
+async function firstSubmits(
+  implementation: Implementation = 'current',
+): Promise<{ constructMs: number; firstSubmitMs: number; secondSubmitMs: number }> {
+  const s = state!;
+  const gpu = implementations[implementation]!;
+  const t0 = performance.now();
+  const sampler = new gpu.PatchSampler(s.gl);
+  const constructMs = performance.now() - t0;
+  sampler.setPatches(patchesOf(s.args));
+  s.frame.texture = s.gpuTexture;
+  const times: number[] = [];
+  try {
+    for (let i = 0; i < 2; i++) {
+      await new Promise((r) => requestAnimationFrame(r));
+      const t = performance.now();
+      sampler.submit(s.frame);
+      times.push(performance.now() - t);
+    }
+    for (let i = 0; i < 400 && sampler.framesInFlight > 0; i++) {
+      await new Promise((r) => requestAnimationFrame(r));
+      sampler.poll();
+    }
+  } finally {
+    sampler.dispose();
+  }
+  return { constructMs, firstSubmitMs: times[0]!, secondSubmitMs: times[1]! };
+}
+
 /** The naive way: the same upload, then readPixels of the whole frame and the CPU path. */
 async function runNaive(kind: SourceKind, callbacks: number, label: string): Promise<PhaseResult> {
   const s = state!;
@@ -509,7 +542,7 @@ function finish(): void {
 }
 
 const w = window as unknown as { scenarios: unknown; __pageReady: boolean };
-w.scenarios = { prepare, loadBaseline, runPhase, runNaive, runEmpty, finish };
+w.scenarios = { prepare, loadBaseline, runPhase, runNaive, runEmpty, firstSubmits, finish };
 w.__pageReady = true;
 
 /**

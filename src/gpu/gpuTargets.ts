@@ -1,8 +1,11 @@
 /**
  * Float textures and the framebuffers that render into them: the sampler's intermediate
  * storage. Every texture is NEAREST and clamped (32-bit float is not filterable everywhere, and
- * a texture with the default mipmap filter but no mipmaps reads as black), and every target is
- * checked for completeness once, at creation, never in the frame loop.
+ * a texture with the default mipmap filter but no mipmaps reads as black). Completeness is
+ * checked once per context for each format and number of attachments — it does not depend on the
+ * size — never in the frame loop: `checkFramebufferStatus` is a round trip that waits for every
+ * command queued before it (at the first submit, the warm-up's pipeline builds: bench/sampling-profile.ts
+ * showed the first submit holding the main thread for it), so targets grown later are not checked again.
  */
 export type FloatFormat = 'R32F' | 'RG32F' | 'RGBA32F';
 
@@ -41,6 +44,9 @@ export function createFloatTexture(
   return texture;
 }
 
+/** Per context, the `format:attachments` combinations already found complete. */
+const checkedKinds = new WeakMap<WebGL2RenderingContext, Set<string>>();
+
 /** A framebuffer with `attachments` float textures of one size and format. */
 export function createRenderTarget(
   gl: WebGL2RenderingContext,
@@ -61,8 +67,12 @@ export function createRenderTarget(
     drawBuffers.push(gl.COLOR_ATTACHMENT0 + i);
   }
   gl.drawBuffers(drawBuffers);
-  const status = gl.checkFramebufferStatus(gl.FRAMEBUFFER);
+  const kind = `${format}:${attachments}`;
+  let checked = checkedKinds.get(gl);
+  if (checked === undefined) checkedKinds.set(gl, (checked = new Set()));
+  const status = checked.has(kind) ? gl.FRAMEBUFFER_COMPLETE : gl.checkFramebufferStatus(gl.FRAMEBUFFER);
   gl.bindFramebuffer(gl.FRAMEBUFFER, null);
+  if (status === gl.FRAMEBUFFER_COMPLETE) checked.add(kind);
   if (status !== gl.FRAMEBUFFER_COMPLETE && !gl.isContextLost()) {
     disposeRenderTarget(gl, { framebuffer, textures, width, height });
     throw new Error(

@@ -6,13 +6,16 @@
  * A diagnostic, not a benchmark: the profiler's own overhead inflates every figure; compare the
  * shares, and bench/sampling.bench.ts for the cost.
  *
- *   node --import tsx bench/sampling-profile.ts [--kind xr-texture] [--frames 150]
+ *   node --import tsx bench/sampling-profile.ts [--kind xr-texture] [--frames 150] [--baseline REF]
+ *
+ * `--baseline REF`: the GL calls of git revision REF's sampler are counted beside this tree's.
  */
 import { readFileSync } from 'node:fs';
 import type { Page } from 'playwright-core';
 import { startBrowserHarness } from '../test/browser/harness.js';
 import type { RecordingManifest } from '../src/recording/manifest.js';
 import type { SamplingBenchArgs } from './sampling/samplingPage.js';
+import { exportBaseline } from './sampling/baselineTree.js';
 
 const arg = (name: string, fallback: string): string => {
   const i = process.argv.indexOf(name);
@@ -20,6 +23,7 @@ const arg = (name: string, fallback: string): string => {
 };
 const KIND = arg('--kind', 'xr-texture');
 const FRAMES = Number(arg('--frames', '150'));
+const BASELINE = process.argv.includes('--baseline') ? exportBaseline(arg('--baseline', 'main')) : null;
 const WIDTH = 1280,
   HEIGHT = 720;
 
@@ -122,6 +126,23 @@ try {
     patches: manifest.patches,
   };
   await call(page, 'prepare', args);
+  if (BASELINE !== null) {
+    await call(page, 'loadBaseline', BASELINE.url);
+    for (const mode of ['unpaced', 'paced'] as const) {
+      const counts = await call<{ perCallback: Record<string, number>; sampled: number }>(
+        page,
+        'countGlCalls',
+        KIND,
+        mode,
+        40,
+        'baseline',
+      );
+      const total = Object.values(counts.perCallback).reduce((a, b) => a + b, 0);
+      console.log(
+        `\n== baseline ${BASELINE.commit}, ${KIND} ${mode}: GL calls per callback ${total.toFixed(1)} (${counts.sampled}/40 sampled)`,
+      );
+    }
+  }
   for (const mode of ['unpaced', 'paced'] as const) {
     const counts = await call<{ perCallback: Record<string, number>; sampled: number }>(
       page,

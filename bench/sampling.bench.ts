@@ -1,8 +1,9 @@
 /**
  * Sampling benchmark: the main thread's time per frame of lumbra's GPU patch sampler *including
  * the upload of the frame*, for each kind of frame source (bench/sampling/samplingPage.ts: a
- * WebXR-style texture already on the GPU, a video element, a VideoFrame, an ImageBitmap, a typed
- * array, an ImageData), paced by the pipeline and unpaced, against the naive way (the same upload,
+ * WebXR-style texture already on the GPU, a video element, the same video sampled in a worker
+ * (WorkerPatchSampler: the page makes a VideoFrame and posts it), a VideoFrame, an ImageBitmap, a
+ * typed array, an ImageData), paced by the pipeline and unpaced, against the naive way (the same upload,
  * a synchronous `readPixels` of the whole frame, lumbra's CPU statistics in JavaScript), at
  * 1280×720, in the same page and the same run. The scene is the tiny fixture recording's (camera
  * 1.5 m above the ground, looking 45° down; a lit and a shadow disc of 0.14 m radius), with the
@@ -15,13 +16,22 @@
  *   the median of empty callbacks), which leaves out time the thread spent descheduled or blocked
  *   in a round trip to the GPU process. SwiftShader renders on the same two vCPUs, so every wall
  *   time here includes being pre-empted by its own "GPU".
+ * - the main thread's other tasks in the phase (message events — a worker's replies —, timers),
+ *   less an idle page's: `otherTasksCpuMsPerSampledFrame`, added in `…AllTasks`.
  * Per callback: median, p90, p99. Per sampled frame (what sampling one frame costs, the callbacks
  * that only polled included): the sum over the phase / the frames sampled. Chromium's console
- * warnings are counted per phase.
+ * warnings are counted per phase. Each sampled phase first warms up its own pipeline or sampler
+ * (≥ 24 sampled frames: the JIT, and the first submit's growth of the targets, are set-up, not a
+ * frame's cost); per sampled callback the wall ms of its poll, upload and submit are kept too.
+ * `samplerStartWallMs`: a sampler's constructor and its first two submits on the page.
  *
- *   node --import tsx bench/sampling.bench.ts [--frames N]
+ *   node --import tsx bench/sampling.bench.ts [--frames N] [--kinds a,b] [--out FILE]
+ *     [--baseline REF [--baseline-kinds xr-texture,…] [--baseline-first]]
  *
- * Writes bench/results/sampling.json. Goals (issue 15): ≤ 0.3 ms per frame for the XR and video
+ * `--baseline REF`: git revision REF's sampler (src/ exported under tmp/) measured beside this
+ * tree's, phase by phase in turn, for the kinds named (default xr-texture).
+ *
+ * Writes bench/results/sampling.json (or --out), with the load average at the start and the end. Goals (issue 15): ≤ 0.3 ms per frame for the XR and video
  * sources and ≥ 30× below naive; no paced callback above 1 ms (p99); no Chromium warning.
  */
 import { readFileSync, writeFileSync } from 'node:fs';
@@ -50,9 +60,17 @@ const KINDS: readonly SourceKind[] =
       ) as SourceKind[])
     : SOURCE_KINDS;
 
+const outArg = process.argv.indexOf('--out');
+/** `--out FILE`: where the results go (default bench/results/sampling.json). */
+const OUT =
+  outArg > 0
+    ? new URL(`../${process.argv[outArg + 1]!}`, import.meta.url)
+    : new URL('./results/sampling.json', import.meta.url);
 const baselineArg = process.argv.indexOf('--baseline');
 /** `--baseline REF`: the sampler of git revision REF measured beside this tree's (paced, unpaced). */
 const BASELINE = baselineArg > 0 ? exportBaseline(process.argv[baselineArg + 1]!) : null;
+/** `--baseline-first`: the baseline's phase before this tree's (to see an order effect). */
+const BASELINE_FIRST = process.argv.includes('--baseline-first');
 const baselineKindsArg = process.argv.indexOf('--baseline-kinds');
 const BASELINE_KINDS: readonly string[] =
   baselineKindsArg > 0 ? process.argv[baselineKindsArg + 1]!.split(',') : ['xr-texture'];
@@ -286,15 +304,25 @@ try {
     const sampled: Record<string, unknown>[] = [];
     // Current and baseline in turn, so that both see the same load.
     for (const mode of ['paced', 'unpaced'] as const) {
+      if (withBaseline && BASELINE_FIRST) sampled.push(await measure(kind, mode, 'baseline'));
       sampled.push(await measure(kind, mode));
-      if (withBaseline) sampled.push(await measure(kind, mode, 'baseline'));
+      if (withBaseline && !BASELINE_FIRST) sampled.push(await measure(kind, mode, 'baseline'));
     }
     const naive = await measure(kind, 'naive');
     const naiveCpu = naive['cpuMsPerSampledFrame'] as number | null;
     const naiveWall = naive['wallMsPerSampledFrame'] as number;
     for (const row of sampled) {
       const cpu = row['cpuMsPerSampledFrame'] as number | null;
+      // The main thread's whole cost of a frame: its callbacks and its other tasks (a worker's replies).
+      const all = (r: Record<string, unknown>): number | null =>
+        r['cpuMsPerSampledFrame'] === null
+          ? null
+          : (r['cpuMsPerSampledFrame'] as number) + (r['otherTasksCpuMsPerSampledFrame'] as number);
+      row['cpuMsPerSampledFrameAllTasks'] = all(row);
       row['cpuRatioToNaive'] = cpu !== null && naiveCpu !== null ? naiveCpu / cpu : null;
+      const rowAll = all(row),
+        naiveAll = all(naive);
+      row['cpuRatioToNaiveAllTasks'] = rowAll !== null && naiveAll !== null ? naiveAll / rowAll : null;
       row['wallRatioToNaive'] = naiveWall / (row['wallMsPerSampledFrame'] as number);
       let maxDifference = Math.abs((row['frameLuminance'] as number) - (naive['frameLuminance'] as number));
       (row['robustMeans'] as number[][]).forEach((m, i) =>
@@ -346,15 +374,16 @@ try {
     emptyOtherTasksCpuMsPerCallback: emptyOtherTasksPerCallback,
     method:
       'Same page, same pixels, same run; per source kind three phases of ' +
-      `${FRAMES} animation-frame callbacks after ${WARMUP} of warm-up. paced: DaylightPipeline.wantsFrame decides, then upload + processFrame (a callback that is not wanted only polls). ` +
-      'unpaced: every callback uploads, PatchSampler.submit, poll. naive: every callback uploads, readPixels of the whole frame, lumbra CPU path (sRGB table, projectPatch, patchStatistics, meanRelativeLuminance). ' +
+      `${FRAMES} animation-frame callbacks after a warm-up of the same pipeline (at least ${WARMUP} callbacks and 24 sampled frames). paced: DaylightPipeline.wantsFrame decides, then upload + processFrame (a callback that is not wanted only polls). ` +
+      'unpaced: every callback uploads, PatchSampler.submit, poll. video-worker: WorkerPatchSampler, new VideoFrame(video) posted (paced: when wantsFrame). naive: every callback uploads, readPixels of the whole frame, lumbra CPU path (sRGB table, projectPatch, patchStatistics, meanRelativeLuminance). ' +
+      "Other tasks: the main thread's RunTask tasks in the phase that hold no animation-frame callback (a worker's replies), less an idle page's per callback. " +
       'Wall: performance.now() around the callback body (cross-origin isolated, 5 µs). CPU: main-thread thread time, trace tdur of FireAnimationFrame, less the median of empty callbacks. ' +
       'Per sampled frame: the phase total / frames sampled. SwiftShader renders on the CPU, on the same 2 vCPUs as the main thread, which inflates every main-thread wall time here.',
     samplerStartWallMs: samplerStart,
     warningsByPhase,
     rows,
   };
-  writeFileSync(new URL('./results/sampling.json', import.meta.url), `${JSON.stringify(result, null, 2)}\n`);
+  writeFileSync(OUT, `${JSON.stringify(result, null, 2)}\n`);
 } finally {
   await harness.close();
 }

@@ -64,6 +64,51 @@ export class VideoFrameSource implements FrameSource {
 }
 
 /**
+ * A playing `HTMLVideoElement` for a pipeline that samples in a worker (DaylightPipeline
+ * `workerSampler`): each frame the video presented (PresentedFrames), asked for only when the
+ * pipeline wants one, as `frame.image = new VideoFrame(video)` — a reference to the decoder's or
+ * camera's buffer, no upload and no pixel copy on the page; the pipeline transfers it to the
+ * worker, which uploads and closes it.
+ *
+ *   const pipeline = new DaylightPipeline({ workerSampler: new WorkerPatchSampler(), source: new WorkerVideoSource(video), patches, sunDirectionWorld });
+ *   pipeline.start();
+ */
+export class WorkerVideoSource implements FrameSource {
+  private readonly frame = createSamplerFrame();
+  private readonly presented: PresentedFrames;
+
+  /** `camera`: a fixed pose and intrinsics, if the patches are in world coordinates. */
+  constructor(
+    readonly video: HTMLVideoElement,
+    camera: PinholeCamera | null = null,
+  ) {
+    this.frame.camera = camera;
+    this.presented = new PresentedFrames(video);
+  }
+
+  nextFrame(): SamplerFrame | null {
+    if (!this.presented.takeNew()) return null;
+    const video = this.video;
+    const frame = this.frame;
+    // Not taken since (a pipeline always takes or closes it): not left open.
+    frame.image?.close();
+    frame.image = new VideoFrame(video, { timestamp: Math.round(video.currentTime * 1e6) });
+    frame.width = video.videoWidth;
+    frame.height = video.videoHeight;
+    frame.encoding = 'srgb';
+    frame.bottomUp = false;
+    frame.timeUtcMs = Date.now();
+    return frame;
+  }
+
+  dispose(): void {
+    this.presented.dispose();
+    this.frame.image?.close();
+    this.frame.image = null;
+  }
+}
+
+/**
  * Pinhole intrinsics (pixels) of an OpenGL/WebXR projection matrix (column-major 4×4) for an
  * image of width × height: clip x = P[0]·x + P[8]·z, so u = (x_ndc + 1)·w/2 gives
  * fx = P[0]·w/2 and cx = (1 − P[8])·w/2; v runs down, so fy = P[5]·h/2 and cy = (1 + P[9])·h/2.

@@ -47,7 +47,12 @@ export {
   type FrameEncoding,
   type SamplerFrame,
 } from './samplerFrame.js';
-export { VideoFrameSource, intrinsicsFromProjection, type FrameSource } from './frameSource.js';
+export {
+  VideoFrameSource,
+  WorkerVideoSource,
+  intrinsicsFromProjection,
+  type FrameSource,
+} from './frameSource.js';
 export { PresentedFrames } from './presentedFrames.js';
 export type { SamplerCamera } from './patchFootprint.js';
 

@@ -7,11 +7,19 @@
  * shaders on the same pixels, so the figures must agree to float32 rounding (1e-6 relative);
  * the patches' visibility, the frames' order, tags and times must be identical, and the worker
  * paced itself (no result waited for the GPU, none overwritten). A DaylightPipeline with a
- * `workerSampler` gives the page pipeline's estimates (raw and filtered) for the same frames.
+ * `workerSampler` gives the page pipeline's estimates (raw and filtered) for the same frames; on its
+ * own loop with a WorkerVideoSource (a playing video of frame 0, no upload on the page) it
+ * estimates the fixture's truth: E⊥sun/E⊥sky = 4.275/1.35 = 3.17 in green (the fixture was
+ * rendered with Eq. 6–7 from them; ±10 % as camera mode's video path: 8-bit video in between).
  */
 import { describe, expect, it } from 'vitest';
 import type { SampleResult } from '../../src/gpu/sampleResult.js';
-import type { BothWaysArgs, BothWaysResult, PipelineEstimateLog } from './pages/workerScenes.js';
+import type {
+  BothWaysArgs,
+  BothWaysResult,
+  PipelineEstimateLog,
+  WorkerLoopArgs,
+} from './pages/workerScenes.js';
 import { gpuTestPage, loadTinyFixture, runScenario, toBase64 } from './gpuTestTools.js';
 
 const { manifest, images, patches } = loadTinyFixture();
@@ -108,5 +116,33 @@ describe('WorkerPatchSampler', () => {
         p[key].forEach((v, c) => expectClose(w[key][c]!, v, `frame ${p.tag} ${key}[${c}]`));
       }
     });
+  }, 180_000);
+
+  it('runs its own loop on a video (WorkerVideoSource) to the fixture’s sun/sky ratio', async () => {
+    const frame0 = manifest.frames[0]!;
+    const args: WorkerLoopArgs = {
+      frame: {
+        width: images[0]!.width,
+        height: images[0]!.height,
+        pixels: toBase64(images[0]!.data),
+        camera: { worldFromCamera: frame0.camera.world_from_camera, intrinsics: frame0.camera.intrinsics },
+      },
+      patches,
+      sunDirectionWorld: frame0.sun_direction_world as [number, number, number],
+      estimates: 3,
+    };
+    const out = await runScenario<{ estimates: PipelineEstimateLog[]; submitted: number }>(
+      page(),
+      'workerLoop',
+      args,
+    );
+    expect(out.estimates).toHaveLength(3);
+    for (const e of out.estimates) {
+      expect(e.status).toBe('ok');
+      const ratioG = e.sunIrradiance[1]! / e.skyIrradiance[1]!;
+      console.log(`worker loop: green sun/sky ${ratioG.toFixed(4)} (truth 3.1667)`);
+      expect(ratioG).toBeGreaterThan(4.275 / 1.35 / 1.1);
+      expect(ratioG).toBeLessThan((4.275 / 1.35) * 1.1);
+    }
   }, 180_000);
 });

@@ -10,6 +10,7 @@ import { createSamplerFrame, FrameUploader } from '../../../src/gpu/samplerFrame
 import type { SamplerPatch } from '../../../src/gpu/samplerPatch.js';
 import type { SampleResult } from '../../../src/gpu/sampleResult.js';
 import { WorkerPatchSampler } from '../../../src/gpu/workerSampler.js';
+import { WorkerVideoSource } from '../../../src/gpu/frameSource.js';
 import type { FrameArgs } from './gpuScenes.js';
 import { bytesFromBase64, createContext, destroyContext, nextFrame } from './gpuPageTools.js';
 
@@ -257,4 +258,50 @@ async function pipelineBothWays(
   }
 }
 
-export const WORKER_SCENARIOS = { sampleBothWays, pipelineBothWays };
+export interface WorkerLoopArgs {
+  frame: FrameArgs;
+  patches: SamplerPatch[];
+  sunDirectionWorld: [number, number, number];
+  estimates: number;
+}
+
+/**
+ * A DaylightPipeline sampling in a worker, on its own loop (`start()`), fed by WorkerVideoSource
+ * from a playing video of `args.frame` (redrawn every animation frame, so the video presents new
+ * frames of the same picture): its first `args.estimates` estimates.
+ */
+async function workerLoop(
+  args: WorkerLoopArgs,
+): Promise<{ estimates: PipelineEstimateLog[]; submitted: number }> {
+  const source = await videoOf(args.frame);
+  const pipeline = new DaylightPipeline({
+    workerSampler: new WorkerPatchSampler(),
+    source: new WorkerVideoSource(source.video, args.frame.camera),
+    patches: args.patches,
+    sunDirectionWorld: args.sunDirectionWorld,
+  });
+  const estimates: PipelineEstimateLog[] = [];
+  try {
+    await new Promise<void>((resolve, reject) => {
+      pipeline.addEventListener('estimate', (e) => {
+        estimates.push({
+          tag: e.tag,
+          status: e.sample.status,
+          sunIrradiance: e.estimate ? [...e.estimate.sunIrradiance] : [],
+          skyIrradiance: e.estimate ? [...e.estimate.skyIrradiance] : [],
+          filteredSun: [...e.filtered.sunIrradiance],
+          filteredSky: [...e.filtered.skyIrradiance],
+        });
+        if (estimates.length >= args.estimates) resolve();
+      });
+      (pipeline.sampler as WorkerPatchSampler).ready.catch(reject);
+      pipeline.start();
+    });
+    return { estimates, submitted: pipeline.sampler.submittedFrames };
+  } finally {
+    pipeline.dispose();
+    source.stop();
+  }
+}
+
+export const WORKER_SCENARIOS = { sampleBothWays, pipelineBothWays, workerLoop };

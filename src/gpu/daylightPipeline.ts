@@ -113,7 +113,8 @@ export type PipelineStatus = 'idle' | 'running' | 'context-lost' | 'disposed';
  * What `processFrame` did with its frame: `submitted` (sampled; its result comes with a later
  * call), or why not: `no-frame` (null, or no texture), `no-pair` (no pair has both patches),
  * `not-nth` (sampleEveryNthFrame), `gpu-busy` (paced: the GPU has not finished the frames in
- * flight; counted in `gpuBusyFrames`), `context-lost`.
+ * flight, or a worker sampler is still starting; counted in `gpuBusyFrames`), `context-lost` (also:
+ * a worker sampler that could not start, `sampler.problem` says why).
  */
 export type FrameOutcome = 'submitted' | 'no-frame' | 'no-pair' | 'not-nth' | 'gpu-busy' | 'context-lost';
 
@@ -426,12 +427,15 @@ export class DaylightPipeline extends TypedEventEmitter<DaylightPipelineEventMap
     return 'submitted';
   }
 
-  /** The sampler's context is lost (the page's: asked at once; the worker's: as it reported). */
+  /**
+   * The sampler's context is lost (the page's: asked at once; the worker's: as it reported), or
+   * the worker could not start (its `problem` says why): no frame can be sampled.
+   */
   private samplerLost(): boolean {
     const sampler = this.sampler;
-    return sampler instanceof WorkerPatchSampler
-      ? sampler.status === 'context-lost'
-      : sampler.gl.isContextLost();
+    if (sampler instanceof WorkerPatchSampler)
+      return sampler.status === 'context-lost' || sampler.status === 'failed';
+    return sampler.gl.isContextLost();
   }
 
   /** Stops, frees the sampler's GPU resources and the source, and drops every listener. */

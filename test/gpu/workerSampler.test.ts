@@ -11,6 +11,7 @@
  * own loop with a WorkerVideoSource (a playing video of frame 0, no upload on the page) it
  * estimates the fixture's truth: E⊥sun/E⊥sky = 4.275/1.35 = 3.17 in green (the fixture was
  * rendered with Eq. 6–7 from them; ±10 % as camera mode's video path: 8-bit video in between).
+ * A worker that cannot start gives a clear reason, takes no frame and leaves no image open.
  */
 import { describe, expect, it } from 'vitest';
 import type { SampleResult } from '../../src/gpu/sampleResult.js';
@@ -18,6 +19,7 @@ import type {
   BothWaysArgs,
   BothWaysResult,
   PipelineEstimateLog,
+  FailingWorkerLog,
   WorkerLoopArgs,
 } from './pages/workerScenes.js';
 import { gpuTestPage, loadTinyFixture, runScenario, toBase64 } from './gpuTestTools.js';
@@ -136,7 +138,8 @@ describe('WorkerPatchSampler', () => {
       'workerLoop',
       args,
     );
-    expect(out.estimates).toHaveLength(3);
+    // At least 3: results already in flight may arrive in the same poll as the third.
+    expect(out.estimates.length).toBeGreaterThanOrEqual(3);
     for (const e of out.estimates) {
       expect(e.status).toBe('ok');
       const ratioG = e.sunIrradiance[1]! / e.skyIrradiance[1]!;
@@ -145,4 +148,14 @@ describe('WorkerPatchSampler', () => {
       expect(ratioG).toBeLessThan((4.275 / 1.35) * 1.1);
     }
   }, 180_000);
+
+  it('says why when its worker cannot start, and takes no frame', async () => {
+    const out = await runScenario<FailingWorkerLog>(page(), 'failingWorker');
+    expect(out.rejected).toMatch(/sampler's worker failed/);
+    expect(out.problem).toBe(out.rejected);
+    expect(out.status).toBe('failed');
+    expect(out.submitted).toBe(-1);
+    expect(out.imageClosed).toBe(true);
+    expect(out.outcome).toBe('context-lost');
+  }, 120_000);
 });

@@ -304,4 +304,48 @@ async function workerLoop(
   }
 }
 
-export const WORKER_SCENARIOS = { sampleBothWays, pipelineBothWays, workerLoop };
+/**
+ * A worker that cannot start (its module throws as it loads): `ready` rejects, the sampler says
+ * why, takes no frame (the image is closed), and a pipeline on it says 'context-lost'.
+ */
+async function failingWorker(): Promise<FailingWorkerLog> {
+  const url = URL.createObjectURL(
+    new Blob(['throw new Error("no sampler here");'], { type: 'text/javascript' }),
+  );
+  const sampler = new WorkerPatchSampler({ createWorker: () => new Worker(url, { type: 'module' }) });
+  let rejected = '';
+  try {
+    await sampler.ready;
+  } catch (error) {
+    rejected = error instanceof Error ? error.message : String(error);
+  }
+  const frame = createSamplerFrame();
+  frame.width = frame.height = 2;
+  const canvas = new OffscreenCanvas(2, 2);
+  canvas.getContext('2d')!.fillRect(0, 0, 2, 2); // a canvas with pixels: a VideoFrame needs them
+  const image = new VideoFrame(canvas, { timestamp: 0 });
+  const submitted = sampler.submit(frame, image);
+  const imageClosed = image.format === null; // a closed VideoFrame has no format
+  const pipeline = new DaylightPipeline({
+    workerSampler: sampler,
+    patches: [],
+    sunDirectionWorld: [0, 1, 0],
+  });
+  frame.image = new VideoFrame(canvas, { timestamp: 1 });
+  const outcome = pipeline.processFrame(frame);
+  const log = { rejected, status: sampler.status, problem: sampler.problem, submitted, imageClosed, outcome };
+  pipeline.dispose();
+  URL.revokeObjectURL(url);
+  return log;
+}
+
+export interface FailingWorkerLog {
+  rejected: string;
+  status: string;
+  problem: string;
+  submitted: number;
+  imageClosed: boolean;
+  outcome: string;
+}
+
+export const WORKER_SCENARIOS = { sampleBothWays, pipelineBothWays, workerLoop, failingWorker };

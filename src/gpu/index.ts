@@ -28,6 +28,14 @@ export {
   type WorldSamplerPatch,
 } from './samplerPatch.js';
 export type { PatchResult, SampleResult } from './sampleResult.js';
+
+// The same sampler in a worker (OffscreenCanvas WebGL2): the page only hands over VideoFrames.
+export {
+  WorkerPatchSampler,
+  type WorkerFrameImage,
+  type WorkerPatchSamplerOptions,
+  type WorkerSamplerStatus,
+} from './workerSampler.js';
 export { MAX_PATCHES } from './gpuLayout.js';
 export { REQUIRED_EXTENSIONS, missingExtensions } from './samplerGpu.js';
 
@@ -39,7 +47,13 @@ export {
   type FrameEncoding,
   type SamplerFrame,
 } from './samplerFrame.js';
-export { VideoFrameSource, intrinsicsFromProjection, type FrameSource } from './frameSource.js';
+export {
+  VideoFrameSource,
+  WorkerVideoSource,
+  intrinsicsFromProjection,
+  type FrameSource,
+} from './frameSource.js';
+export { PresentedFrames } from './presentedFrames.js';
 export type { SamplerCamera } from './patchFootprint.js';
 
 // The events of the sampler and the pipeline.

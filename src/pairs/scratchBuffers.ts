@@ -5,7 +5,8 @@
  * every call. A buffer is handed out by name and length; its contents are whatever the last user
  * left (the caller fills what it reads), and nothing handed out here may reach proposePairs' result.
  * proposePairs is synchronous and each worker has its own module instance, so two users of one
- * name never overlap.
+ * name never overlap. The price: the pool stays allocated between calls (about 7 MB for a
+ * 320 × 213 analysis image; a call at another size replaces the buffers it uses).
  */
 const pool = new Map<string, Float32Array | Float64Array | Int32Array | Uint8Array>();
 

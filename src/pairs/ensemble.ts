@@ -19,8 +19,8 @@ import { boundingBoxPx, outlinePx } from './regionMasks.js';
 /** One member's proposal: its eroded shadow and lit analysis pixels. */
 export interface MemberProposal {
   member: number;
-  shadow: number[];
-  lit: number[];
+  shadow: Uint32Array;
+  lit: Uint32Array;
   /** The share of its shadow's outline that steps to this lit ground with the shared β. */
   outlineSupport: number;
 }
@@ -72,7 +72,11 @@ export function proposedRegion(m: Measured, geometry: AnalysisGeometry): Propose
   };
 }
 
+/** Set bits of 0…7: the members are at most three (one bit each). */
+const POPCOUNT3 = Uint8Array.of(0, 1, 1, 2, 1, 2, 2, 3);
+
 function popcount(v: number): number {
+  if (v < 8) return POPCOUNT3[v]!;
   let c = 0;
   for (; v; v &= v - 1) c++;
   return c;
@@ -90,19 +94,21 @@ interface Cluster {
 }
 
 /** How much of `pixels` is already in the cluster's union, over the smaller of the two. */
-function overlap(pixels: readonly number[], bits: Uint8Array, unionCount: number): number {
+function overlap(pixels: Uint32Array, bits: Uint8Array, unionCount: number): number {
   let inside = 0;
-  for (const p of pixels) if (bits[p]) inside++;
+  for (let i = 0; i < pixels.length; i++) if (bits[pixels[i]!]) inside++;
   return inside / Math.max(1, Math.min(pixels.length, unionCount));
 }
 
 function add(cluster: Cluster, m: MemberProposal): void {
   const bit = 1 << m.member;
-  for (const p of m.shadow) {
+  for (let i = 0; i < m.shadow.length; i++) {
+    const p = m.shadow[i]!;
     if (!cluster.shadowBits[p]) cluster.shadowUnion.push(p);
     cluster.shadowBits[p] = cluster.shadowBits[p]! | bit;
   }
-  for (const p of m.lit) {
+  for (let i = 0; i < m.lit.length; i++) {
+    const p = m.lit[i]!;
     if (!cluster.litBits[p]) cluster.litUnion.push(p);
     cluster.litBits[p] = cluster.litBits[p]! | bit;
   }
@@ -110,12 +116,47 @@ function add(cluster: Cluster, m: MemberProposal): void {
   cluster.outlineSupport.push(m.outlineSupport);
 }
 
+/**
+ * `values` (each below `limit`) ascending, in a new array: a least-significant-digit radix sort,
+ * 11 bits a pass (two passes below 2²² pixels). Written here because TypedArray.prototype.sort
+ * took a tenth of the whole call on the vote's pixel lists (tens of thousands of indices), about
+ * five times as long as this.
+ */
+export function sortPixelIndices(values: Uint32Array, limit: number): Uint32Array {
+  let from = Uint32Array.from(values);
+  let to = new Uint32Array(values.length);
+  const counts = new Int32Array(2049);
+  for (let shift = 0; shift < 32; shift += 11) {
+    if (shift > 0 && (limit - 1) >>> shift === 0) break;
+    counts.fill(0);
+    for (let i = 0; i < from.length; i++) {
+      const slot = ((from[i]! >>> shift) & 2047) + 1;
+      counts[slot] = counts[slot]! + 1;
+    }
+    for (let b = 0; b < 2048; b++) counts[b + 1] = counts[b + 1]! + counts[b]!;
+    for (let i = 0; i < from.length; i++) {
+      const v = from[i]!;
+      const slot = (v >>> shift) & 2047;
+      to[counts[slot]!] = v;
+      counts[slot] = counts[slot]! + 1;
+    }
+    const t = from;
+    from = to;
+    to = t;
+  }
+  return from;
+}
+
 /** The pixels at least `need` members agree on, ascending; all members' pixels when that is too few. */
 function agreed(bits: Uint8Array, union: readonly number[], need: number, minPx: number): Uint32Array {
   const pick = (k: number) => {
-    const out: number[] = [];
-    for (const p of union) if (popcount(bits[p]!) >= k) out.push(p);
-    return Uint32Array.from(out).sort();
+    const out = new Uint32Array(union.length);
+    let count = 0;
+    for (let i = 0; i < union.length; i++) {
+      const p = union[i]!;
+      if (popcount(bits[p]!) >= k) out[count++] = p;
+    }
+    return sortPixelIndices(out.subarray(0, count), bits.length);
   };
   const strict = pick(need);
   return strict.length >= minPx || need <= 1 ? strict : pick(1);

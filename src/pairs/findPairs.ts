@@ -16,10 +16,12 @@ import type {
 } from './proposal.js';
 import { logLuminance, type RegionGraph } from './regionGraph.js';
 import { erodeClasses } from './regionMasks.js';
+import { scratchU8 } from './scratchBuffers.js';
 import { consensusModes, type Consensus, type ShadowEdge } from './shadowEdges.js';
 import { shadowLabels } from './shadowLabels.js';
 import { blockMoves } from './labelBlocks.js';
-import { segment, type LogImages, type Segmentation } from './segmentation.js';
+import { logImages, type LogImages } from './logImages.js';
+import { segment, type Segmentation } from './segmentation.js';
 import { combineMemberProposals, proposedRegion, type MemberProposal } from './ensemble.js';
 
 /**
@@ -83,68 +85,6 @@ export function empty(status: ProposalStatus, reason: string, analysis: Analysis
     analysis,
     consensusBeta: [0, 0, 0],
   };
-}
-
-/**
- * Log RGB and log luminance of the valid pixels, and a [1 2 1]² blur of the log RGB over valid
- * pixels only (for SLIC: it calms sensor noise and JPEG blocks without crossing invalid pixels).
- */
-function logImages(
-  a: AnalysisImage,
-  valid: Uint8Array,
-  floor: number,
-): { raw: Float32Array; logY: Float32Array; smooth: Float32Array } {
-  const { width, height, rgb } = a;
-  const n = width * height;
-  const raw = new Float32Array(n * 3);
-  const logY = new Float32Array(n);
-  for (let p = 0; p < n; p++) {
-    if (!valid[p]) continue;
-    const r = Math.max(rgb[p * 3]!, floor);
-    const g = Math.max(rgb[p * 3 + 1]!, floor);
-    const b = Math.max(rgb[p * 3 + 2]!, floor);
-    raw[p * 3] = Math.log(r);
-    raw[p * 3 + 1] = Math.log(g);
-    raw[p * 3 + 2] = Math.log(b);
-    logY[p] = Math.log(0.2126 * r + 0.7152 * g + 0.0722 * b); // Eq. 11 weights
-  }
-  // One [1 2 1] pass along x (stride 1) or y (stride width); a neighbour that is no measurement or
-  // beyond the image's edge drops out of the weights.
-  const blur = (src: Float32Array, alongX: boolean) => {
-    const out = new Float32Array(n * 3);
-    const stride = alongX ? 1 : width;
-    for (let y = 0, p = 0; y < height; y++) {
-      for (let x = 0; x < width; x++, p++) {
-        if (!valid[p]) continue;
-        const i = alongX ? x : y;
-        const limit = alongX ? width : height;
-        const o = p * 3;
-        let w = 2;
-        let r = 2 * src[o]!;
-        let g = 2 * src[o + 1]!;
-        let b = 2 * src[o + 2]!;
-        if (i > 0 && valid[p - stride]) {
-          const q = o - 3 * stride;
-          w++;
-          r += src[q]!;
-          g += src[q + 1]!;
-          b += src[q + 2]!;
-        }
-        if (i < limit - 1 && valid[p + stride]) {
-          const q = o + 3 * stride;
-          w++;
-          r += src[q]!;
-          g += src[q + 1]!;
-          b += src[q + 2]!;
-        }
-        out[o] = r / w;
-        out[o + 1] = g / w;
-        out[o + 2] = b / w;
-      }
-    }
-    return out;
-  };
-  return { raw, logY, smooth: blur(blur(raw, true), false) };
 }
 
 function distance3(a: ArrayLike<number>, ao: number, b: ArrayLike<number>, bo: number): number {
@@ -300,10 +240,11 @@ function memberProposals(
   );
   // Per pixel: 2 shadow, 1 lit, 0 no measurement; the erosion of each class keeps pixels away
   // from the shadow's outline (penumbra), from invalid pixels and from the image's edge.
-  const classOf = new Uint8Array(n);
+  const classOf = scratchU8('member.classOf', n); // scratch: read only here (scratchBuffers.ts)
   let shadowPixels = 0;
   for (let p = 0; p < n; p++) {
     const l = seg.labels[p]!;
+    classOf[p] = 0;
     if (l < 0) continue;
     if (maskLabels[l]) {
       shadowPixels++;
@@ -311,18 +252,28 @@ function memberProposals(
     }
     classOf[p] = labels[l] ? 2 : 1;
   }
-  const interior = erodeClasses(classOf, width, height, opts.erosionPx);
+  const interior = erodeClasses(
+    classOf,
+    width,
+    height,
+    opts.erosionPx,
+    scratchU8('member.interior', n),
+    scratchU8('member.erosionRows', n),
+  );
   const found = candidates(seg.graph, labels, supported, d);
   const area = (regions: readonly number[]) => regions.reduce((sum, r) => sum + seg.graph.size[r]!, 0);
   const interiorPixels = (regions: readonly number[], cls: number) => {
-    const out: number[] = [];
+    let count = 0;
+    for (const r of regions) count += seg.offsets[r + 1]! - seg.offsets[r]!;
+    const out = new Uint32Array(count);
+    count = 0;
     for (const r of regions) {
       for (let k = seg.offsets[r]!; k < seg.offsets[r + 1]!; k++) {
         const p = seg.pixels[k]!;
-        if (interior[p] && classOf[p] === cls) out.push(p);
+        if (interior[p] && classOf[p] === cls) out[count++] = p;
       }
     }
-    return out;
+    return out.subarray(0, count);
   };
   const proposals: MemberProposal[] = [];
   for (const cand of found.list) {
@@ -354,7 +305,7 @@ function proposalsForMode(
   const n = width * height;
   const d = mode.step;
   const consensusBeta: Rgb = [Math.exp(-d[0]), Math.exp(-d[1]), Math.exp(-d[2])];
-  const shadowVotes = new Uint8Array(n);
+  const shadowVotes = scratchU8('mode.shadowVotes', n).fill(0); // read only here
   const all: MemberProposal[] = [];
   let componentsWithoutLit = 0;
   let candidateCount = 0;
@@ -414,7 +365,7 @@ export function findPairs(
   for (let p = 0; p < n; p++) valid[p] = a.flag[p] === PIXEL_VALID && (!groundOnly || groundOnly[p]) ? 1 : 0;
   const logs = logImages(a, valid, opts.nearBlackLinear);
   const members = ENSEMBLE_SEED_OFFSETS.map((offset) =>
-    segment(logs, valid, width, height, offset, opts.analysisMaxSidePx),
+    segment(logs, width, height, offset, opts.analysisMaxSidePx),
   );
   // One pool of votes: each member's boundaries at 1/K of their weight, so the pooled weights are
   // on the scale of one segmentation's (the extent test below reads them as pixel counts).

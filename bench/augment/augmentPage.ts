@@ -72,6 +72,8 @@ export type PageRender =
       kind: 'lumbra';
       rig?: Partial<DaylightRigOptions>;
       catcher?: ShadowCatcherOptions;
+      /** The catcher's `casterAlbedo`: the object's diffuse albedo, albedo·(1 − metalness). */
+      casterBounce?: boolean;
       /** A DaylightEnvironment as `scene.environment` (the estimate's sky and ground, specular). */
       environment?: Partial<DaylightEnvironmentOptions>;
     }
@@ -169,7 +171,12 @@ function renderLumbra(
   const rig = new DaylightRig(options.rig ?? {});
   rig.setDaylight(args.daylight);
   const background = new VideoBackground(texture);
-  const catcher = new ShadowCatcher(rig, background, { size: CATCHER_SIZE_M, ...options.catcher });
+  const o = args.object;
+  const catcher = new ShadowCatcher(rig, background, {
+    size: CATCHER_SIZE_M,
+    ...(options.casterBounce ? { casterAlbedo: o.albedo.map((a) => a * (1 - o.metalness)) } : {}),
+    ...options.catcher,
+  });
   const mesh = objectMesh(args.object);
   mesh.receiveShadow = true;
   augmentMaterial(mesh.material, rig);

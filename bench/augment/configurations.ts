@@ -148,6 +148,13 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {} },
   },
   {
+    id: 'ground-albedo-bounce-environment-caster',
+    label:
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + the catcher's `casterAlbedo` (the object's light on the ground)",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+  },
+  {
     id: 'truth-light',
     label: "lumbra/three today lit with the renderer's true E⊥sun, E⊥sky (reads the answer)",
     light: 'truth',

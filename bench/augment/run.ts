@@ -18,24 +18,16 @@
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
-import sharp from 'sharp';
-import type { Page } from 'playwright-core';
-import { estimateDaylight } from '../../src/estimate/estimateDaylight.js';
-import type { PairInput } from '../../src/estimate/pairAssessment.js';
 import { readFrameImage, readRecording } from '../../src/node/recordingFiles.js';
-import { meanRelativeLuminance } from '../../src/radiometry/luminance.js';
 import type { Rgb } from '../../src/radiometry/rgb.js';
 import { frameSunDirectionWorld } from '../../src/recording/frameSun.js';
 import { pairMeasurements, samplePatches } from '../../src/recording/patchSamples.js';
 import { startBrowserHarness } from '../../test/browser/harness.js';
 import { machineDescription } from '../benchTools.js';
-import type { AugmentArgs, AugmentPageScenarios, PageObject } from './augmentPage.js';
-import {
-  CONFIGURATIONS,
-  resolveOptions,
-  type AugmentConfiguration,
-  type SceneFacts,
-} from './configurations.js';
+import type { PageObject } from './augmentPage.js';
+import { CONFIGURATIONS, type SceneFacts } from './configurations.js';
+import { augment, combine, flipRows, luminance, readF32, rgba8, type AugmentMeta } from './frames.js';
+import { lightOf } from './light.js';
 import { writeFigure, type FigurePanel } from './figure.js';
 import { writeReport } from './report.js';
 import { regions, scoreFrame, type FrameScore } from './score.js';
@@ -50,30 +42,6 @@ const FIGURE_PANELS: Readonly<Record<string, FigurePanel['label']>> = {
   'three-typical': 'three.js',
 };
 
-interface AugmentMeta {
-  scene: string;
-  width: number;
-  height: number;
-  ground_material: string;
-  ground_albedo: Rgb;
-  sun_apparent_zenith_deg: number;
-  render: Record<string, number | string>;
-  objects: {
-    name: string;
-    radius_m: number;
-    albedo: Rgb;
-    roughness: number;
-    metalness: number;
-    model: 'lambert' | 'standard';
-    center: Rgb;
-    mask: string;
-    shadow_mask: string;
-    sun: string;
-    sky: string;
-  }[];
-  free: { sun: string; sky: string };
-}
-
 export interface ResultRow extends FrameScore {
   scene: string;
   camera: string;
@@ -86,53 +54,6 @@ export interface ResultRow extends FrameScore {
   trueSkyIrradiance: Rgb;
   objectPixels: number;
   shadowPixels: number;
-}
-
-const luminance = (c: Readonly<Rgb>): number => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];
-
-function readF32(file: string, count: number): Float32Array {
-  const bytes = readFileSync(file);
-  if (bytes.byteLength !== count * 4)
-    throw new RangeError(`${file}: ${bytes.byteLength} bytes, expected ${count * 4}`);
-  return new Float32Array(bytes.buffer.slice(bytes.byteOffset, bytes.byteOffset + bytes.byteLength));
-}
-
-/** sun·E_sun + sky·E_sky per channel: the scene in the frame's camera units, noise-free (linearity). */
-function combine(
-  sun: Float32Array,
-  sky: Float32Array,
-  eSun: Readonly<Rgb>,
-  eSky: Readonly<Rgb>,
-): Float32Array {
-  const out = new Float32Array(sun.length);
-  for (let i = 0; i < sun.length; i++) out[i] = sun[i]! * eSun[i % 3]! + sky[i]! * eSky[i % 3]!;
-  return out;
-}
-
-/** A frame file's 8-bit sRGB RGBA, rows top to bottom (sharp: libjpeg-turbo/libpng, as the command line). */
-async function rgba8(file: string): Promise<{ data: Uint8Array; width: number; height: number }> {
-  const { data, info } = await sharp(file).ensureAlpha().raw().toBuffer({ resolveWithObject: true });
-  return {
-    data: new Uint8Array(data.buffer, data.byteOffset, data.byteLength),
-    width: info.width,
-    height: info.height,
-  };
-}
-
-function flipRows(rgba: Uint8Array, width: number, height: number): Uint8Array {
-  const out = new Uint8Array(rgba.length);
-  const row = 4 * width;
-  for (let y = 0; y < height; y++) out.set(rgba.subarray(y * row, (y + 1) * row), (height - 1 - y) * row);
-  return out;
-}
-
-async function augment(page: Page, args: AugmentArgs): Promise<Uint8Array> {
-  const base64 = await page.evaluate(
-    (a) => (window as unknown as { scenarios: AugmentPageScenarios }).scenarios.augment(a),
-    args,
-  );
-  const bottomUp = new Uint8Array(Buffer.from(base64, 'base64'));
-  return flipRows(bottomUp, args.width, args.height);
 }
 
 function parseList(flag: string): string[] | null {
@@ -300,60 +221,6 @@ async function main(): Promise<void> {
   } finally {
     await harness.close();
   }
-}
-
-interface Light {
-  sun: Rgb;
-  sky: Rgb;
-  status: string;
-  /** The estimate's lit and shadow patch radiances (measured, also for the true-light rows). */
-  groundLit: Rgb;
-  groundShadow: Rgb;
-}
-
-function lightOf(
-  config: AugmentConfiguration,
-  measured: PairInput[],
-  sun: readonly number[],
-  image: Parameters<typeof meanRelativeLuminance>[0],
-  facts: SceneFacts,
-  eSun: Rgb,
-  eSky: Rgb,
-): Light {
-  if (config.light === 'truth') {
-    // The true light; the ground radiances (for the bounce) are the patches' measured ones.
-    const plain = estimateDaylight({
-      pairs: measured,
-      sunDirectionWorld: [sun[0]!, sun[1]!, sun[2]!],
-      frameMeanLuminance: meanRelativeLuminance(image),
-    });
-    return {
-      sun: eSun,
-      sky: eSky,
-      status: 'truth',
-      groundLit: [...plain.groundRadianceLit] as Rgb,
-      groundShadow: [...plain.groundRadianceShadow] as Rgb,
-    };
-  }
-  const pairOptions = resolveOptions(config.pairs, facts);
-  const pairs = measured.map((p) => ({ ...p, ...pairOptions }) as PairInput);
-  const estimate = estimateDaylight({
-    pairs,
-    sunDirectionWorld: [sun[0]!, sun[1]!, sun[2]!],
-    frameMeanLuminance: meanRelativeLuminance(image),
-    ...resolveOptions(config.estimate, facts),
-  } as Parameters<typeof estimateDaylight>[0]);
-  const ground = {
-    groundLit: [...estimate.groundRadianceLit] as Rgb,
-    groundShadow: [...estimate.groundRadianceShadow] as Rgb,
-  };
-  if (!estimate.hasEstimate) return { sun: [0, 0, 0], sky: [0, 0, 0], status: estimate.status, ...ground };
-  return {
-    sun: [...estimate.sunIrradiance] as Rgb,
-    sky: [...estimate.skyIrradiance] as Rgb,
-    status: estimate.status,
-    ...ground,
-  };
 }
 
 await main();

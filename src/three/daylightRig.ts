@@ -18,7 +18,7 @@
  * References
  * - Bertolini & Madsen 2020, Sec. 3.3, Eq. 14 and 15.
  */
-import { Object3D, Vector3, type Mesh, type WebGLRenderer } from 'three';
+import { Object3D, Vector3, type Box3, type Mesh, type WebGLRenderer } from 'three';
 import type { DaylightInput } from './daylightInput.js';
 import { createDaylightUniforms, type DaylightUniforms } from './daylightUniforms.js';
 import {
@@ -190,6 +190,11 @@ export class DaylightRig extends Object3D {
   /** The casters' bounding sphere the shadows are fitted to (world; radius 0: no casters). */
   get shadowCasterBoundsWorld(): { readonly center: Vector3; readonly radius: number } {
     return this.casters.boundsWorld;
+  }
+
+  /** The casters' axis-aligned bounding box (world; empty: no casters). The rig's own: do not modify. */
+  get shadowCasterBoxWorld(): Readonly<Box3> {
+    return this.casters.boxWorld;
   }
 
   /** The sky lights' directions, x y z per light, world (the rig's own array: do not modify). */

@@ -53,6 +53,8 @@ export class ShadowCasterSet {
   readonly batchScene = new Scene();
   /** Bounding sphere of the casters, world frame; radius 0 when there are none. */
   readonly boundsWorld = new Sphere();
+  /** Bounding box of the casters, world frame (axis-aligned); empty when there are none. */
+  readonly boxWorld = new Box3();
   private readonly standIns: StandIn[] = [];
   private readonly depthMaterials: Record<Side, MeshDepthMaterial>;
   private visited = 0;
@@ -226,6 +228,7 @@ export class ShadowCasterSet {
       }
       box.union(meshBox.applyMatrix4(proxy.matrixWorld));
     }
+    this.boxWorld.copy(box);
     if (box.isEmpty()) {
       this.boundsWorld.center.set(0, 0, 0);
       this.boundsWorld.radius = 0;

@@ -7,10 +7,12 @@
  * It reads the camera image from a `VideoBackground` (same texture, same uv mapping).
  */
 import {
+  Color,
   Mesh,
   PlaneGeometry,
   ShaderMaterial,
   UniformsUtils,
+  Vector4,
   type BufferGeometry,
   type IUniform,
   type WebGLRenderer,
@@ -36,6 +38,13 @@ export interface ShadowCatcherOptions {
    * geometry is flat in its local xz-plane).
    */
   skyVisibilityMapSizePx?: number;
+  /**
+   * The augmentation's diffuse albedo (linear; one number or r, g, b in [0, 1]): the catcher then
+   * adds the light the virtual objects reflect onto the surface where they hide its sky
+   * (shaders/casterBounceGlsl.ts: a Lambertian sphere at the casters' bounding centre). Default:
+   * none (the shader is then the plain Eq. 15 one).
+   */
+  casterAlbedo?: number | ArrayLike<number>;
 }
 
 export const DEFAULT_SHADOW_CATCHER_SIZE = 4;
@@ -58,9 +67,14 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
       const size = options.size ?? DEFAULT_SHADOW_CATCHER_SIZE;
       geometry = new PlaneGeometry(size, size).rotateX(-Math.PI / 2); // level, facing +y
     }
-    const own = UniformsUtils.clone(SHADOW_CATCHER_SHADER.uniforms) as Record<string, IUniform<number>>;
+    const own = UniformsUtils.clone(SHADOW_CATCHER_SHADER.uniforms) as Record<string, IUniform>;
     own.lumbraSunVisibilityBefore!.value = options.sunVisibilityBefore ?? 1;
     own.lumbraSkyVisibilityBefore!.value = options.skyVisibilityBefore ?? 1;
+    const casterAlbedo = options.casterAlbedo === undefined ? null : albedoRgb(options.casterAlbedo);
+    if (casterAlbedo) {
+      own.lumbraCasterAlbedo = { value: casterAlbedo };
+      own.lumbraCasterSphere = { value: new Vector4(0, 0, 0, 0) };
+    }
     const material = new ShaderMaterial({
       name: SHADOW_CATCHER_SHADER.name,
       // Own uniforms cloned; the rig's and the video's shared by reference.
@@ -70,6 +84,7 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
       defines: {
         ...(background.decode === 'shader' ? { LUMBRA_VIDEO_DECODE_IN_SHADER: '' } : {}),
         ...(skyVisibilityMap ? { LUMBRA_SKY_VISIBILITY_MAP: '' } : {}),
+        ...(casterAlbedo ? { LUMBRA_CASTER_BOUNCE: '' } : {}),
       },
     });
     super(geometry, material);
@@ -86,6 +101,21 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   override onBeforeRender(renderer: WebGLRenderer): void {
     checkWebGLRenderer(renderer, this, 'the ShadowCatcher');
     setVideoDecodeDefine(this.material, this.background.decode);
+    const sphere = this.material.uniforms.lumbraCasterSphere as IUniform<Vector4> | undefined;
+    if (sphere) {
+      // The reflecting sphere the bounce light assumes: the casters' box centre, its mean
+      // half-extent as radius (a sphere's own radius for a sphere; the bounding sphere would be
+      // √3 too wide).
+      const box = this.rig.shadowCasterBoxWorld;
+      if (box.isEmpty()) sphere.value.set(0, 0, 0, 0);
+      else
+        sphere.value.set(
+          0.5 * (box.min.x + box.max.x),
+          0.5 * (box.min.y + box.max.y),
+          0.5 * (box.min.z + box.max.z),
+          (box.max.x - box.min.x + box.max.y - box.min.y + box.max.z - box.min.z) / 6,
+        );
+    }
   }
 
   /** σ*_s, [0, 1]. */
@@ -104,6 +134,23 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
 
   set skyVisibilityBefore(value: number) {
     this.material.uniforms.lumbraSkyVisibilityBefore!.value = clamp01(value);
+  }
+
+  /**
+   * The augmentation's albedo for its bounce light (linear r, g, b; a copy), or null when the
+   * catcher was made without `casterAlbedo`. Set it to follow a changed model (only on a catcher
+   * made with the option: the shader has the term or has not).
+   */
+  get casterAlbedo(): [number, number, number] | null {
+    const u = this.material.uniforms.lumbraCasterAlbedo as IUniform<Color> | undefined;
+    return u ? [u.value.r, u.value.g, u.value.b] : null;
+  }
+
+  set casterAlbedo(value: number | ArrayLike<number>) {
+    const u = this.material.uniforms.lumbraCasterAlbedo as IUniform<Color> | undefined;
+    if (!u)
+      throw new Error('ShadowCatcher.casterAlbedo: this catcher was made without the casterAlbedo option');
+    u.value.copy(albedoRgb(value));
   }
 
   /** @internal Called by the rig's `update()`. */
@@ -138,6 +185,16 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     this.material.dispose();
     this.removeFromParent();
   }
+}
+
+/** One albedo or three, each a finite number in [0, 1], as a Color; else a RangeError. */
+function albedoRgb(value: number | ArrayLike<number>): Color {
+  const rgb = typeof value === 'number' ? [value, value, value] : Array.from(value);
+  if (rgb.length !== 3 || !rgb.every((x) => Number.isFinite(x) && x >= 0 && x <= 1))
+    throw new RangeError(
+      `casterAlbedo ${JSON.stringify(typeof value === 'number' ? value : rgb)} is not a number or three numbers in [0, 1]`,
+    );
+  return new Color(rgb[0]!, rgb[1]!, rgb[2]!);
 }
 
 function clamp01(value: number): number {

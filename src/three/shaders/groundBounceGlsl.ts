@@ -37,30 +37,36 @@ float lumbraSunVisibilityHard( vec3 positionWorld ) {
 	return texture( lumbraSunShadowDepth, uv ).r >= depth ? 1.0 : 0.0;
 }
 
+// The share of the ground a surface at positionWorld (normal normalWorld, unit) sees that lies
+// in the casters' sun shadow, cosine-weighted; 0 without casters or sun.
+float lumbraGroundShadowedShare( vec3 positionWorld, vec3 normalWorld ) {
+	float height = positionWorld.y - lumbraGroundHeightWorld;
+	bool sunShadows = lumbraSunShadowSphere.w > 0.0 && lumbraSunIrradiance.r + lumbraSunIrradiance.g + lumbraSunIrradiance.b > 0.0;
+	if ( ! sunShadows || height <= 0.0 ) return 0.0;
+	// Directions cosine-distributed about straight down (a Vogel disc lifted onto the lower
+	// hemisphere), re-weighted by (n·ω)⁺ / (−ω_y) to the surface's own cosine lobe.
+	float angle = 6.28318531 * lumbraInterleavedGradientNoise( gl_FragCoord.yx + 7.0 );
+	float shadowed = 0.0;
+	float weightSum = 0.0;
+	for ( int k = 0; k < ${GROUND_BOUNCE_SAMPLE_COUNT}; k ++ ) {
+		vec2 disc = lumbraVogelDisc( k, ${GROUND_BOUNCE_SAMPLE_COUNT}, angle );
+		float down = sqrt( max( 1.0 - dot( disc, disc ), 0.0025 ) );
+		vec3 direction = vec3( disc.x, - down, disc.y );
+		float weight = max( dot( normalWorld, direction ), 0.0 ) / down;
+		if ( weight <= 0.0 ) continue;
+		vec3 groundPoint = positionWorld + direction * ( height / down );
+		shadowed += weight * ( 1.0 - lumbraSunVisibilityHard( groundPoint ) );
+		weightSum += weight;
+	}
+	return weightSum > 0.0 ? shadowed / weightSum : 0.0;
+}
+
 // Irradiance on a surface at positionWorld, normal normalWorld (unit), from the ground below.
 vec3 lumbraGroundIrradiance( vec3 positionWorld, vec3 normalWorld ) {
 	float viewFactor = 0.5 * ( 1.0 - normalWorld.y ); // (1 − cos t)/2
 	float height = positionWorld.y - lumbraGroundHeightWorld;
 	if ( viewFactor <= 0.0 || height <= 0.0 ) return vec3( 0.0 );
-	float shadowed = 0.0;
-	bool sunShadows = lumbraSunShadowSphere.w > 0.0 && lumbraSunIrradiance.r + lumbraSunIrradiance.g + lumbraSunIrradiance.b > 0.0;
-	if ( sunShadows ) {
-		// Directions cosine-distributed about straight down (a Vogel disc lifted onto the lower
-		// hemisphere), re-weighted by (n·ω)⁺ / (−ω_y) to the surface's own cosine lobe.
-		float angle = 6.28318531 * lumbraInterleavedGradientNoise( gl_FragCoord.yx + 7.0 );
-		float weightSum = 0.0;
-		for ( int k = 0; k < ${GROUND_BOUNCE_SAMPLE_COUNT}; k ++ ) {
-			vec2 disc = lumbraVogelDisc( k, ${GROUND_BOUNCE_SAMPLE_COUNT}, angle );
-			float down = sqrt( max( 1.0 - dot( disc, disc ), 0.0025 ) );
-			vec3 direction = vec3( disc.x, - down, disc.y );
-			float weight = max( dot( normalWorld, direction ), 0.0 ) / down;
-			if ( weight <= 0.0 ) continue;
-			vec3 groundPoint = positionWorld + direction * ( height / down );
-			shadowed += weight * ( 1.0 - lumbraSunVisibilityHard( groundPoint ) );
-			weightSum += weight;
-		}
-		shadowed = weightSum > 0.0 ? shadowed / weightSum : 0.0;
-	}
+	float shadowed = lumbraGroundShadowedShare( positionWorld, normalWorld );
 	return 3.14159265 * viewFactor * mix( lumbraGroundRadianceLit, lumbraGroundRadianceShadow, shadowed );
 }
 `;

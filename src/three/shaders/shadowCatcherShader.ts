@@ -17,8 +17,14 @@
  *
  * With LUMBRA_SKY_VISIBILITY_MAP (a planar catcher) the sky share Σ σ_i (n·l_i)⁺ / Σ (n·l_i)⁺
  * comes from a baked map (one look-up) instead of the loop over N lights.
+ *
+ * With LUMBRA_CASTER_BOUNCE (the catcher's `casterAlbedo` option) the "after" irradiance also
+ * holds the light the virtual objects reflect onto the surface, on the share of the sky they hide
+ * (casterBounceGlsl.ts); without it the shader is the one above, to the instruction.
  */
+import { CASTER_BOUNCE_PARS } from './casterBounceGlsl.js';
 import { DAYLIGHT_LIGHTING_PARS } from './daylightLightingGlsl.js';
+import { GROUND_BOUNCE_PARS } from './groundBounceGlsl.js';
 import { SKY_MAP_WARP } from './skyVisibilityMapShader.js';
 import { VIDEO_PARS } from './videoShader.js';
 
@@ -59,6 +65,10 @@ ${VIDEO_PARS}
 	uniform float lumbraSkyCosineSumBefore;
 	${SKY_MAP_WARP}
 #endif
+#ifdef LUMBRA_CASTER_BOUNCE
+${GROUND_BOUNCE_PARS}
+${CASTER_BOUNCE_PARS}
+#endif
 void main() {
 	// The same screen uv as the video background's, so the pixel under the catcher is the same.
 	vec2 screenUv = vLumbraClipPosition.xy / vLumbraClipPosition.w * 0.5 + 0.5;
@@ -78,6 +88,14 @@ void main() {
 	vec3 skyBefore = lumbraSkyVisibilityBefore * lumbraSkyIrradianceOn( n, vec2( 1.0 ) );
 	vec3 before = sunBefore + skyBefore;
 	vec3 after = sunAfter + lumbraSkyVisibilityBefore * lumbraSkyIrradianceOn( n, sky );
+	#ifdef LUMBRA_CASTER_BOUNCE
+		float hidden = lumbraUnoccludedSkyVisibility( n ) * ( sky.y > 0.0 ? 1.0 - sky.x / sky.y : 0.0 );
+		vec3 shadeShare = vec3(
+			before.r > 0.0 ? skyBefore.r / before.r : 1.0,
+			before.g > 0.0 ? skyBefore.g / before.g : 1.0,
+			before.b > 0.0 ? skyBefore.b / before.b : 1.0 );
+		after += lumbraCasterBounce( vLumbraPositionWorld, n, hidden, videoLinear, shadeShare, lumbraSkyVisibilityBefore );
+	#endif
 	vec3 ratio = vec3( // Eq. 15; no light at all before: nothing to darken
 		before.r > 0.0 ? after.r / before.r : 1.0,
 		before.g > 0.0 ? after.g / before.g : 1.0,

@@ -106,6 +106,11 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
     render: { kind: 'lumbra' },
   },
   {
+    id: 'lumbra-caster',
+    label: "lumbra today + the catcher's `casterAlbedo` (the object's reflected light on the ground)",
+    render: { kind: 'lumbra', casterBounce: true },
+  },
+  {
     id: 'lumbra-mean-albedo-ground',
     label: "lumbra today, Eq. 10's ρ̄ = the ground's albedo (meanAlbedo)",
     estimate: { meanAlbedo: groundAlbedoKnown },

@@ -33,6 +33,7 @@ import { SkyShadowAtlas } from './skyShadowAtlas.js';
 import { MAX_SKY_LIGHTS, skyCosineWeight, skyLightDirections } from './skyLightDirections.js';
 import { SunShadowMap } from './sunShadowMap.js';
 import { RAD_PER_DEG } from '../math/angles.js';
+import { cieSkyLightWeights, type CieClearSkyType } from '../solar/cieStandardSky.js';
 
 export interface DaylightRigOptions {
   /** N, the number of sky lights, 1–256. */
@@ -53,7 +54,20 @@ export interface DaylightRigOptions {
    * `setDaylight`), the object's own sun shadow darkening part of it. Off by default.
    */
   groundBounce: boolean;
+  /**
+   * The sky's radiance over its lights: 'uniform' (Eq. 14, the paper's) or a CIE standard clear
+   * sky (CIE S 011/E:2003 type 12, 'cie-clear', or type 13, 'cie-clear-polluted'), each light
+   * weighted by the CIE relative luminance for the current sun and normalised so that level open
+   * ground still receives E⊥sky (src/solar/cieStandardSky.ts). Default 'uniform'.
+   */
+  skyModel: SkyModel;
 }
+
+export type SkyModel = 'uniform' | 'cie-clear' | 'cie-clear-polluted';
+const CIE_TYPE: Readonly<Record<Exclude<SkyModel, 'uniform'>, CieClearSkyType>> = {
+  'cie-clear': 12,
+  'cie-clear-polluted': 13,
+};
 
 /**
  * Something whose GPU state derives from the rig's sky shadows (a catcher's baked sky
@@ -72,6 +86,7 @@ export const DEFAULT_DAYLIGHT_RIG_OPTIONS: Readonly<DaylightRigOptions> = Object
   sunAngularDiameterDeg: 0.53,
   sunRedrawAngleDeg: 0.05,
   groundBounce: false,
+  skyModel: 'uniform',
 });
 
 export class DaylightRig extends Object3D {
@@ -100,11 +115,15 @@ export class DaylightRig extends Object3D {
   private skyCount = 0;
   private skyDirectionsWorld: Float32Array = new Float32Array(0);
   private skyWeight = 1;
+  /** Per-light CIE weights (skyModel ≠ 'uniform') and the sun they were computed for. */
+  private lightWeights: Float32Array = new Float32Array(0);
+  private readonly weightsSunWorld = new Vector3(0, 0, 0);
   private atlas: SkyShadowAtlas | null = null;
   private readonly sunMap: SunShadowMap;
   private readonly casters = new ShadowCasterSet();
   private readonly saved = newSavedRendererState();
   private readonly scratch = new Vector3();
+  private readonly sunArray = new Float32Array(3);
   private disposed = false;
   private skyShadowVersionCounter = 0;
   private tilesSinceVersion = 0;
@@ -128,6 +147,10 @@ export class DaylightRig extends Object3D {
     }
     if (!(merged.skyTilesPerUpdate >= 1))
       throw new RangeError(`skyTilesPerUpdate ${merged.skyTilesPerUpdate} is not ≥ 1`);
+    if (!['uniform', 'cie-clear', 'cie-clear-polluted'].includes(merged.skyModel))
+      throw new RangeError(
+        `skyModel ${JSON.stringify(merged.skyModel)} is not 'uniform', 'cie-clear' or 'cie-clear-polluted'`,
+      );
     if (!(merged.sunAngularDiameterDeg >= 0 && merged.sunAngularDiameterDeg < 10))
       throw new RangeError(`sunAngularDiameterDeg ${merged.sunAngularDiameterDeg} is not in [0, 10)`);
     this.options = Object.freeze(merged);
@@ -159,6 +182,9 @@ export class DaylightRig extends Object3D {
     this.atlas?.dispose();
     this.atlas = new SkyShadowAtlas(count, this.options.skyShadowTileSizePx, this.skyDirectionsWorld);
     this.atlas.setUnshadowed(this.skyDirectionsWorld);
+    this.lightWeights = new Float32Array(count);
+    this.weightsSunWorld.set(0, 0, 0);
+    this.refreshSkyWeights();
     if (this.casters.count > 0) this.atlas.invalidate();
     this.skyShadowVersionCounter++;
     const u = this.uniforms;
@@ -288,6 +314,7 @@ export class DaylightRig extends Object3D {
     }
     this.sunDirectionWorld.set(x / length, y / length, z / length);
     this.uniforms.lumbraSunDirectionWorld.value.copy(this.sunDirectionWorld);
+    this.refreshSkyWeights();
     this.refreshIrradianceUniforms();
     return this;
   }
@@ -406,6 +433,25 @@ export class DaylightRig extends Object3D {
     for (let i = 0; i < this.dependents.length; i++)
       if (this.dependents[i]!.isSkyShadowStale(this.skyShadowVersionCounter)) return true;
     return false;
+  }
+
+  /**
+   * The CIE sky's per-light weights for the current sun, recomputed once the sun has turned by
+   * more than sunRedrawAngleDeg (no allocation); dependents (a catcher's baked sky map) follow.
+   */
+  private refreshSkyWeights(): void {
+    const model = this.options.skyModel;
+    if (model === 'uniform' || !this.atlas) return;
+    const s = this.sunDirectionWorld;
+    if (this.weightsSunWorld.dot(s) > Math.cos(this.options.sunRedrawAngleDeg * RAD_PER_DEG)) return;
+    this.weightsSunWorld.copy(s);
+    const sun = this.sunArray;
+    sun[0] = s.x;
+    sun[1] = s.y;
+    sun[2] = s.z;
+    cieSkyLightWeights(CIE_TYPE[model], this.skyDirectionsWorld, this.skyCount, sun, this.lightWeights);
+    this.atlas.setWeights(this.lightWeights);
+    this.skyShadowVersionCounter++;
   }
 
   private refreshIrradianceUniforms(): void {

@@ -10,6 +10,7 @@ export {
   DaylightRig,
   DEFAULT_DAYLIGHT_RIG_OPTIONS,
   type DaylightRigOptions,
+  type SkyModel,
   type SkyShadowDependent,
 } from './daylightRig.js';
 export {
@@ -50,4 +51,5 @@ export {
   type CubePassShader,
 } from './shaders/environmentShader.js';
 export { GROUND_BOUNCE_SAMPLE_COUNT } from './shaders/groundBounceGlsl.js';
+export { CASTER_BOUNCE_SAMPLE_COUNT } from './shaders/casterBounceGlsl.js';
 export { shadowRightWorld } from './shadowFrame.js';

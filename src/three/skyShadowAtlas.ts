@@ -8,8 +8,9 @@
  * tile keeps the frame it was rendered with (light direction l, caster sphere c and R) in a small
  * float texture, so a half re-baked atlas is still consistent tile by tile.
  *
- * Frames texture, RGBA32F, N × 2 texels: row 0 = (l.xyz, R), row 1 = (c.xyz, 0), world frame;
- * R = 0 marks a tile with no casters (fully lit).
+ * Frames texture, RGBA32F, N × 2 texels: row 0 = (l.xyz, R), row 1 = (c.xyz, w), world frame;
+ * R = 0 marks a tile with no casters (fully lit); w is light i's weight, its share of the sky's
+ * radiance (1 for the uniform sky of Eq. 14; the rig's `skyModel` sets others).
  *
  * Tiles are drawn in batches (shaders/skyAtlasBatchShader.ts): one instanced draw clears the
  * stale tiles and one per caster fills them all, instead of a render pass per tile. Casters
@@ -59,6 +60,7 @@ export class SkyShadowAtlas {
   /** Per-tile frames, see the module comment. */
   readonly frames: DataTexture;
   private readonly frameData: Float32Array;
+  private readonly weights: Float32Array;
   private readonly camera = new OrthographicCamera();
   private pending = 0;
   private cursor = 0;
@@ -84,6 +86,7 @@ export class SkyShadowAtlas {
       'lumbra.skyShadowAtlas',
     ));
     this.frameData = new Float32Array(count * 2 * 4);
+    this.weights = new Float32Array(count).fill(1);
     this.frames = new DataTexture(this.frameData, count, 2, RGBAFormat, FloatType);
     this.frames.minFilter = NearestFilter;
     this.frames.magFilter = NearestFilter;
@@ -157,6 +160,15 @@ export class SkyShadowAtlas {
   /** Every tile must be re-rendered (casters moved, or the light directions changed). */
   invalidate(): void {
     this.pending = this.count;
+  }
+
+  /** Light i's weight w_i (x per light, ≥ 0; the uniform sky: all 1). Takes effect at once. */
+  setWeights(weights: Float32Array): void {
+    for (let i = 0; i < this.count; i++) {
+      this.weights[i] = weights[i]!;
+      this.frameData[4 * (this.count + i) + 3] = weights[i]!;
+    }
+    this.frames.needsUpdate = true;
   }
 
   /** No casters: every tile is lit. Stores the directions (world, x y z per light) with R = 0. */
@@ -269,6 +281,6 @@ export class SkyShadowAtlas {
     d[j] = cx;
     d[j + 1] = cy;
     d[j + 2] = cz;
-    d[j + 3] = 0;
+    d[j + 3] = this.weights[i]!;
   }
 }

@@ -30,6 +30,7 @@ import {
   type BrowserHarness,
 } from '../browser/harness.js';
 import type { LightingScenarios, SphereArgs } from '../browser/pages/lightingScenes.js';
+import { cieRelativeLuminance } from '../../src/solar/cieStandardSky.js';
 
 type Rgb = [number, number, number];
 
@@ -283,5 +284,78 @@ describe('DaylightEnvironment: the estimate as scene.environment (specular)', ()
       }
       expect(pairs).toBeGreaterThan(200);
     }
+  });
+});
+
+describe('sky radiance distribution: the CIE standard clear sky (rig option skyModel)', () => {
+  /**
+   * E(n)/E⊥sky for the CIE sky: ∫ L(ω)(n·ω)⁺ dω / ∫ L(ω) ω_y dω over the upper hemisphere,
+   * by a 400 × 800 midpoint quadrature in (zenith, azimuth) of the published formula
+   * (src/solar/cieStandardSky.ts, checked against colour-science in test/solar).
+   */
+  function cieIrradianceShare(n: Rgb, sun: Rgb): number {
+    let num = 0;
+    let den = 0;
+    const nz = 400;
+    const na = 800;
+    for (let i = 0; i < nz; i++) {
+      const z = ((i + 0.5) / nz) * (Math.PI / 2);
+      const sz = Math.sin(z);
+      for (let j = 0; j < na; j++) {
+        const a = ((j + 0.5) / na) * 2 * Math.PI;
+        const w: Rgb = [sz * Math.cos(a), Math.cos(z), sz * Math.sin(a)];
+        const l = cieRelativeLuminance(12, w, sun) * sz; // × sin z: the solid angle element
+        num += l * Math.max(0, n[0] * w[0] + n[1] * w[1] + n[2] * w[2]);
+        den += l * w[1];
+      }
+    }
+    return num / den;
+  }
+
+  it('a white Lambertian sphere under the CIE clear sky alone renders its irradiance integral (256 lights, ±1 % + 1/255)', async () => {
+    const sun = unit([0.6, 0.64, 0.3]);
+    const args: SphereArgs = {
+      ...base,
+      sunIrradiance: [0, 0, 0],
+      sunDirectionWorld: sun,
+      groundBounce: false,
+      skyModel: 'cie-clear',
+      skyLightCount: 256,
+      size: 32,
+    };
+    const cie = await run('spheres', [args]);
+    const uniform = await run('spheres', [{ ...args, skyModel: 'uniform' }]);
+    expect(cie.shaderErrors).toEqual([]);
+    let worstCie = 0;
+    let worstUniform = 0;
+    let count = 0;
+    for (let py = 0; py < args.size; py += 3)
+      for (let px = 0; px < args.size; px += 3) {
+        const n = sideNormal(args, px, py);
+        if (!n) continue;
+        const share = cieIrradianceShare(n, sun);
+        for (let c = 0; c < 3; c++) {
+          const want = (args.albedo[c]! / Math.PI) * share * args.skyIrradiance[c]!;
+          const got = cie.pixels[0]![4 * (py * args.size + px) + c]!;
+          const lo = linearToSrgb8(want * 0.99) - 1;
+          const hi = linearToSrgb8(want * 1.01) + 1;
+          worstCie = Math.max(worstCie, got < lo ? lo - got : got > hi ? got - hi : 0);
+          worstUniform = Math.max(
+            worstUniform,
+            Math.abs(uniform.pixels[0]![4 * (py * args.size + px) + c]! - linearToSrgb8(want)),
+          );
+        }
+        count++;
+      }
+    expect(count).toBeGreaterThan(40);
+    expect(worstCie).toBe(0);
+    // The option matters: the uniform sky misses the CIE irradiance by far more than that.
+    expect(worstUniform).toBeGreaterThan(8);
+  });
+
+  it("'uniform' is the default: the same bytes as a rig made without the option", async () => {
+    const withOption = await run('spheres', [{ ...base, skyModel: 'uniform' }]);
+    const without = await run('spheres', [{ ...base, skyModel: undefined }]);
+    expect(withOption.pixels[0]).toEqual(without.pixels[0]);
   });
 });

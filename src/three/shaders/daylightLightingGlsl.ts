@@ -38,7 +38,7 @@ uniform float lumbraSunAngularRadiusTan;   // tan of the sun's angular radius (0
 uniform vec3 lumbraSkyIrradiancePerLight;  // E⊥sky / W (Eq. 14)
 uniform vec3 lumbraSkyIrradiance;          // E⊥sky
 uniform int lumbraSkyLightCount;           // N
-uniform highp sampler2D lumbraSkyFrames;   // per tile: (l.xyz, R), (c.xyz, 0)
+uniform highp sampler2D lumbraSkyFrames;   // per tile: (l.xyz, R), (c.xyz, w)
 uniform highp sampler2DShadow lumbraSkyAtlas;
 uniform vec2 lumbraSkyAtlasGrid;           // tiles per row, rows
 uniform float lumbraSkyTileSizePx;
@@ -60,8 +60,9 @@ float lumbraSkyTileVisibility( int i, vec3 l, float radius, vec3 centre, vec3 po
 	return texture( lumbraSkyAtlas, vec3( ( tile + uv ) / lumbraSkyAtlasGrid, min( depth, 1.0 ) ) );
 }
 
-// x: Σ σ_i (n·l_i)⁺, y: Σ (n·l_i)⁺ over the sky lights; times E⊥sky / W they are the sky's
-// irradiance with and without the casters (Eq. 14, 15). faceNormalWorld offsets the lookup by
+// x: Σ w_i σ_i (n·l_i)⁺, y: Σ (n·l_i)⁺ over the sky lights; times E⊥sky / W they are the sky's
+// irradiance with and without the casters (Eq. 14, 15; w_i = 1 for the uniform sky, else the
+// rig's skyModel weights, normalised so that level ground still gets E⊥sky). faceNormalWorld offsets the lookup by
 // one shadow-map texel against acne.
 vec2 lumbraSkyCosineSums( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalWorld, bool shadowed ) {
 	vec2 sums = vec2( 0.0 );
@@ -70,13 +71,14 @@ vec2 lumbraSkyCosineSums( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalW
 		vec4 lightAndRadius = texelFetch( lumbraSkyFrames, ivec2( i, 0 ), 0 );
 		float cosine = dot( normalWorld, lightAndRadius.xyz );
 		if ( cosine <= 0.0 ) continue;
+		vec4 centreAndWeight = texelFetch( lumbraSkyFrames, ivec2( i, 1 ), 0 );
 		float visibility = 1.0;
 		if ( shadowed && lightAndRadius.w > 0.0 ) {
-			vec3 centre = texelFetch( lumbraSkyFrames, ivec2( i, 1 ), 0 ).xyz;
 			float texelWorld = 2.0 * lightAndRadius.w / lumbraSkyTileSizePx;
-			visibility = lumbraSkyTileVisibility( i, lightAndRadius.xyz, lightAndRadius.w, centre, positionWorld + faceNormalWorld * texelWorld );
+			visibility = lumbraSkyTileVisibility( i, lightAndRadius.xyz, lightAndRadius.w, centreAndWeight.xyz, positionWorld + faceNormalWorld * texelWorld );
 		}
-		sums += vec2( cosine * visibility, cosine );
+		// w_i: the light's share of the sky's radiance (1: the uniform sky of Eq. 14).
+		sums += vec2( centreAndWeight.w * cosine * visibility, cosine );
 	}
 	return sums;
 }

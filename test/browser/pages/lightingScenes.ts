@@ -20,7 +20,12 @@ import {
   type Material,
   type WebGLRenderer,
 } from 'three';
-import { augmentMaterial, DaylightEnvironment, DaylightRig } from '../../../src/three/index.js';
+import {
+  augmentMaterial,
+  DaylightEnvironment,
+  DaylightRig,
+  type SkyModel,
+} from '../../../src/three/index.js';
 import {
   createFloatTarget,
   createTestRenderer,
@@ -55,6 +60,9 @@ export interface SphereArgs {
   view: 'side' | 'below';
   size: number;
   halfWidth: number;
+  /** Rig option skyModel (default 'uniform') and N (default 64). */
+  skyModel?: SkyModel;
+  skyLightCount?: number;
 }
 
 function sideCamera(halfWidth: number, centreY: number): OrthographicCamera {
@@ -99,7 +107,11 @@ const scenarios = {
       throw new Error('spheres(): every config needs the same size and groundBounce');
     const renderer = createTestRenderer(first.size, first.size);
     const errors = shaderErrors(renderer);
-    const rig = new DaylightRig({ skyLightCount: 64, groundBounce: first.groundBounce });
+    const rig = new DaylightRig({
+      skyLightCount: first.skyLightCount ?? 64,
+      groundBounce: first.groundBounce,
+      skyModel: first.skyModel ?? 'uniform',
+    });
     const environment = list.some((a) => a.environment) ? new DaylightEnvironment(rig) : null;
     const pixels: number[][] = [];
     for (const args of list) {

@@ -257,6 +257,10 @@ const scenarios = {
     size: number;
     skyVisibilityMapSizePx?: number;
     instanced?: boolean;
+    /** The catcher's casterAlbedo option (absent: not set). */
+    casterAlbedo?: number;
+    /** The video's linear value (default 1). */
+    video?: number;
   }) {
     const size = args.size;
     const renderer = createTestRenderer(size, size);
@@ -268,13 +272,15 @@ const scenarios = {
       skyIrradiance: [Math.PI, Math.PI, Math.PI],
       sunDirectionWorld: [0.3, 0.8, -0.5],
     });
-    const white = new Float32Array([1, 1, 1, 1]);
+    const v = args.video ?? 1;
+    const white = new Float32Array([v, v, v, 1]);
     const video = new DataTexture(white, 1, 1, RGBAFormat, FloatType);
     video.colorSpace = LinearSRGBColorSpace;
     video.needsUpdate = true;
     const background = new VideoBackground(video);
     const catcher = new ShadowCatcher(rig, background, {
       size: 4 * args.halfWidth,
+      ...(args.casterAlbedo === undefined ? {} : { casterAlbedo: args.casterAlbedo }),
       ...(args.skyVisibilityMapSizePx === undefined
         ? {}
         : { skyVisibilityMapSizePx: args.skyVisibilityMapSizePx }),

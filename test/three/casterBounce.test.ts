@@ -1,0 +1,132 @@
+/**
+ * The ShadowCatcher's casterAlbedo option in a real browser (Debian's Chromium, WebGL2 on
+ * SwiftShader): the light a virtual object reflects onto the ground where it hides the sky.
+ *
+ * Scene (threeScenes.ts skyOcclusion): a sphere of radius R resting on a level catcher, sky only
+ * (E⊥sky = π, no sun), the video a uniform linear value v, rendered from above into a float
+ * target, so each catcher pixel is v × the Eq. 15 ratio (plus the bounce with the option).
+ *
+ * Expected, from outside lumbra's shader: a Lambertian sphere of albedo ρ under a uniform sky of
+ * E⊥sky and above a ground of radiance v has, at normal n, the radiance
+ * ρ/π·(E⊥sky·(1 + n_y)/2 + π·v·(1 − n_y)/2) (the tilted element's view of the sky hemisphere and
+ * of the ground plane, Howell's catalogue); the ground point p receives ∫ L cos θ_p dω over the
+ * part of the sphere it sees — here by a 300 × 600 midpoint quadrature over the sphere's surface
+ * (dω = cos θ_q dA / d²). The option promises that irradiance with the sphere's share of p's
+ * hemisphere, F, taken from the catcher's own sky lights (F_lights = 1 − ratio without the
+ * option, measured in the same run) instead of the exact F = (R/D)³, i.e. exact × F_lights/F.
+ * With it off the catcher is the plain Eq. 15 one: the same floats as a catcher without the
+ * option, and albedo 0 adds nothing.
+ */
+import type { Page } from 'playwright-core';
+import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { Texture } from 'three';
+import { runScenario, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
+import { DaylightRig, ShadowCatcher, VideoBackground } from '../../src/three/index.js';
+import type { ThreeScenarios } from '../browser/pages/threeScenes.js';
+
+let harness: BrowserHarness;
+let page: Page;
+
+beforeAll(async () => {
+  harness = await startBrowserHarness();
+  page = await harness.openPage('/test/browser/pages/three.html');
+}, 180_000);
+
+afterAll(async () => {
+  await harness?.close();
+});
+
+/** Runs scenario `name` in the page with `args` and returns its plain-data result. */
+function run<K extends keyof ThreeScenarios>(
+  name: K,
+  args?: Parameters<ThreeScenarios[K]>[0],
+): Promise<ReturnType<ThreeScenarios[K]>> {
+  return runScenario(page, name, args);
+}
+
+const R = 0.5;
+const HALF_WIDTH = 2;
+const SIZE = 64;
+const V = 0.25; // the video, linear
+const ALBEDO = 0.8;
+const SKY = Math.PI;
+
+/** ∫ L cos θ_p dω from the sphere (centre (0, R, 0)) at ground point (x, 0, z), exactly (quadrature). */
+function sphereIrradiance(x: number, z: number): { irradiance: number; coverage: number } {
+  const nt = 300;
+  const np = 600;
+  let irradiance = 0;
+  let coverage = 0; // ∫ cos θ_p dω / π: the sphere's share of the hemisphere
+  for (let i = 0; i < nt; i++) {
+    const theta = ((i + 0.5) / nt) * Math.PI;
+    const st = Math.sin(theta);
+    const ny = Math.cos(theta);
+    for (let j = 0; j < np; j++) {
+      const phi = ((j + 0.5) / np) * 2 * Math.PI;
+      const nx = st * Math.cos(phi);
+      const nz = st * Math.sin(phi);
+      const wx = R * nx - x;
+      const wy = R + R * ny;
+      const wz = R * nz - z;
+      const d2 = wx * wx + wy * wy + wz * wz;
+      const d = Math.sqrt(d2);
+      const cosQ = -(nx * wx + ny * wy + nz * wz) / d;
+      const cosP = wy / d;
+      if (cosQ <= 0 || cosP <= 0) continue;
+      const dOmega = (cosQ * R * R * st * (Math.PI / nt) * ((2 * Math.PI) / np)) / d2;
+      const radiance = (ALBEDO / Math.PI) * (SKY * 0.5 * (1 + ny) + Math.PI * V * 0.5 * (1 - ny));
+      irradiance += radiance * cosP * dOmega;
+      coverage += (cosP * dOmega) / Math.PI;
+    }
+  }
+  return { irradiance, coverage };
+}
+
+describe('ShadowCatcher casterAlbedo: the augmentation lights the ground it shades', () => {
+  it('adds the light a Lambertian sphere reflects, within 2 % of the exact integral (F from the sky lights)', async () => {
+    const common = { skyLightCounts: [128], radius: R, halfWidth: HALF_WIDTH, size: SIZE, video: V };
+    const plain = await run('skyOcclusion', common);
+    const zero = await run('skyOcclusion', { ...common, casterAlbedo: 0 });
+    const lit = await run('skyOcclusion', { ...common, casterAlbedo: ALBEDO });
+    expect(lit.shaderErrors).toEqual([]);
+    expect(lit.glErrors).toEqual([]);
+    // Off and albedo 0 change nothing.
+    expect(zero.images[0]!.red).toEqual(plain.images[0]!.red);
+    let worst = 0;
+    let count = 0;
+    for (let py = 0; py < SIZE; py += 2) {
+      for (let px = 0; px < SIZE; px += 2) {
+        const x = -HALF_WIDTH + ((px + 0.5) * 2 * HALF_WIDTH) / SIZE;
+        const z = HALF_WIDTH - ((py + 0.5) * 2 * HALF_WIDTH) / SIZE;
+        const D = Math.hypot(x, R, z); // from the sphere's centre
+        if (D < 1.3 * R || D > 3 * R) continue;
+        const i = py * SIZE + px;
+        const ratioPlain = plain.images[0]!.red[i]! / V;
+        const fLights = 1 - ratioPlain;
+        const { irradiance, coverage } = sphereIrradiance(x, z);
+        const want = (irradiance / SKY) * (fLights / coverage); // the ratio's added part
+        const got = (lit.images[0]!.red[i]! - plain.images[0]!.red[i]!) / V;
+        worst = Math.max(worst, Math.abs(got - want) / want);
+        count++;
+      }
+    }
+    expect(count).toBeGreaterThan(100);
+    expect(worst).toBeLessThan(0.02); // measured 0.3 %
+  });
+
+  it('rejects an albedo that is not a number or three in [0, 1]', async () => {
+    // Construction only (no GL needed): the real rig and background.
+    const rig = new DaylightRig();
+    const texture = new Texture();
+    const background = new VideoBackground(texture);
+    for (const bad of [1.5, -0.1, Number.NaN, [0.5, 0.5]])
+      expect(() => new ShadowCatcher(rig, background, { casterAlbedo: bad })).toThrow(RangeError);
+    const catcher = new ShadowCatcher(rig, background, { casterAlbedo: [0.6, 0.12, 0.06] });
+    expect(catcher.casterAlbedo?.map((c) => Number(c.toFixed(6)))).toEqual([0.6, 0.12, 0.06]);
+    expect(new ShadowCatcher(rig, background).casterAlbedo).toBeNull();
+    catcher.dispose();
+    background.dispose();
+    texture.dispose();
+    rig.dispose();
+  });
+});

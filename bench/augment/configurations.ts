@@ -160,6 +160,23 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
   },
   {
+    id: 'lumbra-caster-cie',
+    label: "lumbra today + `casterAlbedo` + the rig's `skyModel: 'cie-clear'` (CIE clear sky, type 12)",
+    render: { kind: 'lumbra', rig: { skyModel: 'cie-clear' }, casterBounce: true },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster-cie',
+    label:
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + `skyModel: 'cie-clear'`",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: {
+      kind: 'lumbra',
+      rig: { groundBounce: true, skyModel: 'cie-clear' },
+      environment: {},
+      casterBounce: true,
+    },
+  },
+  {
     id: 'truth-light',
     label: "lumbra/three today lit with the renderer's true E⊥sun, E⊥sky (reads the answer)",
     light: 'truth',

@@ -9,8 +9,10 @@ import { linearToSrgb } from '../../src/radiometry/srgb.js';
 import type { Regions } from './score.js';
 
 export interface FigurePanel {
+  /** The figure's row (an object, or for Fig. 3 the light). */
   object: string;
-  label: (typeof ORDER)[number];
+  /** The figure's column. */
+  label: string;
   /** 8-bit sRGB RGBA rows top to bottom (a composite), or … */
   rgba?: Uint8Array;
   /** … linear H×W×3 (the truth), clipped and encoded here. */
@@ -21,7 +23,8 @@ export interface FigurePanel {
   region: Regions;
 }
 
-const ORDER = ['Mitsuba', 'lumbra today', 'lumbra + ground', 'three.js'] as const;
+/** Fig. 5's columns, left to right. */
+export const FIG5_ORDER: readonly string[] = ['Mitsuba', 'lumbra today', 'lumbra + ground', 'three.js'];
 const SCALE = 2;
 const GAP = 4;
 
@@ -61,16 +64,21 @@ function cropBox(
   return { left, top, w: Math.min(width, x1 + pad + 1) - left, h: Math.min(height, y1 + pad + 1) - top };
 }
 
-export async function writeFigure(panels: FigurePanel[], file: string): Promise<string> {
+/** Rows by `object` (first seen first), columns in `order`; each row cropped round the first column's object and shadow. */
+export async function writeFigure(
+  panels: FigurePanel[],
+  file: string,
+  order: readonly string[] = FIG5_ORDER,
+): Promise<string> {
   const objects = [...new Set(panels.map((p) => p.object))];
   const tiles: { input: Buffer; left: number; top: number }[] = [];
   let y = 0;
   let widthPx = 0;
   for (const object of objects) {
-    const mine = ORDER.map((label) => panels.find((p) => p.object === object && p.label === label)).filter(
-      (p): p is FigurePanel => p !== undefined,
-    );
-    const truth = mine.find((p) => p.label === 'Mitsuba') ?? mine[0]!;
+    const mine = order
+      .map((label) => panels.find((p) => p.object === object && p.label === label))
+      .filter((p): p is FigurePanel => p !== undefined);
+    const truth = mine[0]!;
     const box = cropBox(truth.region, truth.width, truth.height);
     let x = 0;
     for (const panel of mine) {

@@ -45,6 +45,8 @@ def main() -> int:
     parser.add_argument("--max-depth", type=int, default=8)
     parser.add_argument("--only", nargs="*")
     parser.add_argument("--force", action="store_true")
+    # The CIE standard clear sky instead of the uniform one: scenes <name>-<sky> (scenes-<sky>.json).
+    parser.add_argument("--sky", choices=["uniform", "cie12", "cie13"], default="uniform")
     args = parser.parse_args()
     by_name = {c.name: (i, c) for i, c in enumerate(CASES)}
     names = args.only or SCENES
@@ -52,13 +54,14 @@ def main() -> int:
     if unknown:
         parser.error(f"no accuracy case named {unknown}")
     settings = {"integrator": "path", "max_depth": args.max_depth, "spp_sun": args.spp_sun, "spp_sky": args.spp_sky}
+    suffix = "" if args.sky == "uniform" else f"-{args.sky}"
     for name in names:
         i, case = by_name[name]
-        out = OUT / name
+        out = OUT / f"{name}{suffix}"
         meta_file = out / "augment.json"
         if not args.force and meta_file.exists():
             old = json.loads(meta_file.read_text())
-            if all(old["render"].get(k) == v for k, v in settings.items()) and old["width"] == INTRINSICS.width:
+            if all(old["render"].get(k) == v for k, v in settings.items()) and old["width"] == INTRINSICS.width and old.get("sky_model", "uniform") == args.sky:
                 # The camera's pass over the cached renders is cheap: always redone.
                 write_truth_frames(out, CAMERAS, 300 + i)
                 print(f"{name}: cached renders, truth frames written", file=sys.stderr)
@@ -67,12 +70,12 @@ def main() -> int:
         t = time_of_apparent_zenith(BENCH_SITE, BENCH_DAY, case.zenith_deg)
         pos = sun_positions(BENCH_SITE, [t])[0]
         layout = case.make(np.asarray(pos["direction_world"]), INTRINSICS)
-        layout.spec.name = case.name
-        write_augment_case(out, layout, BENCH_SITE, t, pos, CAMERAS, f"augmentation bench {case.name}: {case.note}", spp_sun=args.spp_sun, spp_sky=args.spp_sky, max_depth=args.max_depth, seed=300 + i)
+        layout.spec.name = f"{case.name}{suffix}"
+        write_augment_case(out, layout, BENCH_SITE, t, pos, CAMERAS, f"augmentation bench {case.name}: {case.note}", spp_sun=args.spp_sun, spp_sky=args.spp_sky, max_depth=args.max_depth, seed=300 + i, sky_model=args.sky, sun_renders_from=(OUT / name) if suffix and (OUT / name / "augment.json").exists() else None)
         print(f"{name}: {time.time() - t0:.1f} s", file=sys.stderr, flush=True)
     if not args.only:
         # The scenes bench/augment/run.ts scores (a partial --only run leaves the list alone).
-        (OUT / "scenes.json").write_text(json.dumps(names) + "\n")
+        (OUT / f"scenes{suffix}.json").write_text(json.dumps([f"{n}{suffix}" for n in names]) + "\n")
     return 0
 
 

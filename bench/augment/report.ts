@@ -24,6 +24,14 @@ export interface ReportInput {
   elapsedS: number;
   figure: string | null;
   root: string;
+  /**
+   * A scene set other than the main one (render_truth.py --sky cie12: scenes-cie12.json): its
+   * results go to bench/results/augment-<set>.json and its tables between docs/augment.md's
+   * augment-<set>-tables markers.
+   */
+  set?: string;
+  /** How the rows were made, when more than one run (the header says so instead of one time). */
+  runNote?: string;
 }
 
 export interface SummaryCell {
@@ -125,11 +133,24 @@ export function sceneTable(
   return [...head, ...lines].join('\n');
 }
 
-const BEGIN = '<!-- augment-tables:begin (bench/augment/run.ts writes this part) -->';
-const END = '<!-- augment-tables:end -->';
+const markers = (set?: string): [string, string] => {
+  const tag = set ? `augment-${set}-tables` : 'augment-tables';
+  return [`<!-- ${tag}:begin (bench/augment/run.ts writes this part) -->`, `<!-- ${tag}:end -->`];
+};
+
+/** The rows that get a per-scene table, in the configurations' order. */
+const PER_SCENE = [
+  'lumbra',
+  'truth-light',
+  'ground-albedo-bounce-environment',
+  'ground-albedo-bounce-environment-caster',
+  'ground-albedo-bounce-environment-caster-cie',
+];
 
 export function writeReport(input: ReportInput): void {
   const { rows, configs, metas, root } = input;
+  const [BEGIN, END] = markers(input.set);
+  const has = (id: string): boolean => rows.some((r) => r.config === id);
   const objects = [...new Set(rows.map((r) => r.object))];
   const cameras = [...new Set(rows.map((r) => r.camera))];
   const summary: Record<string, Record<string, Record<string, SummaryCell>>> = {};
@@ -141,6 +162,7 @@ export function writeReport(input: ReportInput): void {
   const results = {
     machine: input.machine,
     elapsed_s: Math.round(input.elapsedS),
+    ...(input.runNote ? { run_note: input.runNote } : {}),
     render,
     regions: {
       shadow: 'open ground the sphere hides the sun from, or ≥ 20 % of the sky (geometry)',
@@ -157,11 +179,12 @@ export function writeReport(input: ReportInput): void {
     summary,
     rows,
   };
-  writeFileSync(join(root, 'bench/results/augment.json'), `${JSON.stringify(results, null, 1)}\n`);
+  const resultsFile = `bench/results/augment${input.set ? `-${input.set}` : ''}.json`;
+  writeFileSync(join(root, resultsFile), `${JSON.stringify(results, null, 1)}\n`);
   const parts = [
     BEGIN,
     '',
-    `${metas.length} scenes, ${objects.length} objects; Mitsuba 3 \`path\`, max_depth ${String(render['max_depth'])}, ${String(render['spp_sun'])} spp sun / ${String(render['spp_sky'])} spp sky, 320 × 240; ${input.machine}; ${Math.round(input.elapsedS)} s for the whole run (renders not included).`,
+    `${metas.length} scenes, ${objects.length} objects; Mitsuba 3 \`path\`, max_depth ${String(render['max_depth'])}, ${String(render['spp_sun'])} spp sun / ${String(render['spp_sky'])} spp sky, 320 × 240; ${input.machine}; ${input.runNote ?? `${Math.round(input.elapsedS)} s for the whole run (renders not included)`}.`,
     '',
     ...cameras.flatMap((camera) => [
       `**Camera \`${camera}\`** (means over the scenes; luminance ratio lumbra/truth, mean (min–max)):`,
@@ -169,18 +192,14 @@ export function writeReport(input: ReportInput): void {
       table(rows, configs, camera, objects),
       '',
     ]),
-    '**Per scene, lumbra today, camera `default`:**',
-    '',
-    sceneTable(rows, 'lumbra', 'default', metas, objects),
-    '',
-    "**Per scene, reference: lumbra/three lit with the renderer's true light, camera `default`:**",
-    '',
-    sceneTable(rows, 'truth-light', 'default', metas, objects),
-    '',
-    '**Per scene, lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment`, camera `default`:**',
-    '',
-    sceneTable(rows, 'ground-albedo-bounce-environment', 'default', metas, objects),
-    '',
+    ...configs
+      .filter((c) => PER_SCENE.includes(c.id) && has(c.id))
+      .flatMap((c) => [
+        `**Per scene, ${c.reference ? 'reference: ' : ''}${c.label}, camera \`default\`:**`,
+        '',
+        sceneTable(rows, c.id, 'default', metas, objects),
+        '',
+      ]),
     END,
   ];
   const file = join(root, 'docs/augment.md');

@@ -14,7 +14,8 @@
  * Writes bench/results/augment.json, docs/augment.md (the table) and docs/images/augment-fig5.png
  * (the paper's Fig. 5: the virtual object beside the path-traced one, same view).
  *
- *   node --import tsx bench/augment/run.ts [--scenes a,b] [--configs id,id] [--figure-only | --report-only]
+ *   node --import tsx bench/augment/run.ts [--set cie12] [--scenes a,b] [--configs id,id [--merge]]
+ *     [--figure-only | --report-only]
  */
 import { existsSync, readFileSync } from 'node:fs';
 import { join } from 'node:path';
@@ -61,14 +62,21 @@ function parseList(flag: string): string[] | null {
   return i >= 0 && process.argv[i + 1] ? process.argv[i + 1]!.split(',') : null;
 }
 
-/** --report-only: the tables again from bench/results/augment.json's rows (no rendering). */
+/** --set NAME: another scene set (scenes-NAME.json, bench/results/augment-NAME.json). */
+const SET = parseList('--set')?.[0];
+const RESULTS_FILE = join(ROOT, `bench/results/augment${SET ? `-${SET}` : ''}.json`);
+
+interface Results {
+  machine: string;
+  elapsed_s: number;
+  run_note?: string;
+  scenes: { scene: string }[];
+  rows: ResultRow[];
+}
+
+/** --report-only: the tables again from the results file's rows (no rendering). */
 function reportOnly(): void {
-  const results = JSON.parse(readFileSync(join(ROOT, 'bench/results/augment.json'), 'utf8')) as {
-    machine: string;
-    elapsed_s: number;
-    scenes: { scene: string }[];
-    rows: ResultRow[];
-  };
+  const results = JSON.parse(readFileSync(RESULTS_FILE, 'utf8')) as Results;
   const metas = results.scenes.map(
     (s) => JSON.parse(readFileSync(join(OUT, s.scene, 'augment.json'), 'utf8')) as AugmentMeta,
   );
@@ -81,12 +89,16 @@ function reportOnly(): void {
     elapsedS: results.elapsed_s,
     figure: null,
     root: ROOT,
+    ...(SET ? { set: SET } : {}),
+    ...(results.run_note ? { runNote: results.run_note } : {}),
   });
 }
 
 async function main(): Promise<void> {
   if (process.argv.includes('--report-only')) return reportOnly();
-  const listed = JSON.parse(readFileSync(join(OUT, 'scenes.json'), 'utf8')) as string[];
+  const listed = JSON.parse(
+    readFileSync(join(OUT, `scenes${SET ? `-${SET}` : ''}.json`), 'utf8'),
+  ) as string[];
   const scenes = parseList('--scenes') ?? listed;
   const configIds = parseList('--configs');
   const configs = CONFIGURATIONS.filter((c) => !configIds || configIds.includes(c.id));
@@ -213,11 +225,43 @@ async function main(): Promise<void> {
     }
     const elapsedS = (performance.now() - started) / 1000;
     const machine = `${machineDescription()}; headless Chromium ${harness.browser.version()}, WebGL2 on SwiftShader`;
+    // The figure only from a run that has all its panels (a partial --configs run leaves it).
+    const complete = Object.keys(FIGURE_PANELS).every((id) => configs.some((c) => c.id === id));
     const figure =
-      panels.length > 0 ? await writeFigure(panels, join(ROOT, 'docs/images/augment-fig5.png')) : null;
-    // --figure-only: the picture alone (a run restricted to the figure's scene and rows).
-    if (!process.argv.includes('--figure-only'))
-      writeReport({ rows, configs, metas: metaOfAll, machine, elapsedS, figure, root: ROOT });
+      panels.length > 0 && complete && !SET
+        ? await writeFigure(panels, join(ROOT, 'docs/images/augment-fig5.png'))
+        : null;
+    if (process.argv.includes('--figure-only')) return;
+    // --merge: this run's rows replace those of the same configurations in the results file; the
+    // other rows (and the first run's machine and time) are kept.
+    if (process.argv.includes('--merge') && existsSync(RESULTS_FILE)) {
+      const old = JSON.parse(readFileSync(RESULTS_FILE, 'utf8')) as Results;
+      const ran = new Set(configs.map((c) => c.id));
+      const merged = [...old.rows.filter((r) => !ran.has(r.config)), ...rows];
+      const ids = new Set(merged.map((r) => r.config));
+      const note = `${old.run_note ?? `${old.elapsed_s} s for the first full run`}; ${[...ran].join(', ')} re-run in ${Math.round(elapsedS)} s`;
+      writeReport({
+        rows: merged,
+        configs: CONFIGURATIONS.filter((c) => ids.has(c.id)),
+        metas: metaOfAll,
+        machine: old.machine,
+        elapsedS: old.elapsed_s,
+        figure,
+        root: ROOT,
+        runNote: note,
+        ...(SET ? { set: SET } : {}),
+      });
+    } else
+      writeReport({
+        rows,
+        configs,
+        metas: metaOfAll,
+        machine,
+        elapsedS,
+        figure,
+        root: ROOT,
+        ...(SET ? { set: SET } : {}),
+      });
   } finally {
     await harness.close();
   }

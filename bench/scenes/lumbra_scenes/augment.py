@@ -45,7 +45,7 @@ import numpy as np
 
 import mitsuba as mi
 
-from . import stills
+from . import cie_sky, stills
 from . import daylight
 from .camera import CameraEmulation, CameraPipeline, FrameLight
 from .geometry import project, unit
@@ -237,8 +237,10 @@ def shadow_region(layout: Layout, center: np.ndarray, r: float) -> np.ndarray:
     return out.reshape(h, w)
 
 
-def _render(spec, obj: VirtualObject | None, center, layout: Layout, light: str, spp: int, seed: int, max_depth: int) -> np.ndarray:
+def _render(spec, obj: VirtualObject | None, center, layout: Layout, light: str, spp: int, seed: int, max_depth: int, sky_emitter: dict | None = None) -> np.ndarray:
     d = scene_dict(spec, light, max_depth)
+    if light == "sky" and sky_emitter is not None:
+        d["sky"] = sky_emitter  # e.g. the CIE clear sky (cie_sky.py) instead of the uniform one
     if obj is not None:
         d["virtual_object"] = {"type": "sphere", "center": [float(x) for x in center], "radius": obj.radius_m, "bsdf": object_bsdf(obj)}
     scene = mi.load_dict(d)
@@ -274,8 +276,12 @@ def write_truth_frames(out_dir: Path, cameras: dict[str, CameraEmulation], seed:
     return written
 
 
-def write_augment_case(out_dir: Path, layout: Layout, site, time, position: dict, cameras: dict[str, CameraEmulation], description: str, spp_sun: int = 64, spp_sky: int = 256, max_depth: int = 8, seed: int = 0, objects: tuple[VirtualObject, ...] = OBJECTS) -> dict:
-    """Renders and writes one scene (see the module docstring). Returns augment.json's content."""
+def write_augment_case(out_dir: Path, layout: Layout, site, time, position: dict, cameras: dict[str, CameraEmulation], description: str, spp_sun: int = 64, spp_sky: int = 256, max_depth: int = 8, seed: int = 0, objects: tuple[VirtualObject, ...] = OBJECTS, sky_model: str = "uniform", sun_renders_from: Path | None = None) -> dict:
+    """Renders and writes one scene (see the module docstring). Returns augment.json's content.
+    sky_model: "uniform" (render.py's constant sky, Eq. 14's) or "cie12"/"cie13" (the CIE
+    standard clear sky for the scene's sun, cie_sky.py, with the same horizontal irradiance).
+    sun_renders_from: a scene directory rendered with the same layout, settings and seed whose
+    raw sun renders are taken as they are (the sky model does not change them)."""
     if max_depth < 8:
         raise ValueError(f"max_depth {max_depth}: the augmentation's truth needs bounce light (≥ 8)")
     spec = layout.spec
@@ -283,6 +289,12 @@ def write_augment_case(out_dir: Path, layout: Layout, site, time, position: dict
     check_layout(layout, renderer)
     radius = max(o.radius_m for o in objects)
     center = place_object(layout, radius)
+    if sky_model == "uniform":
+        sky_emitter = None
+    elif sky_model in ("cie12", "cie13"):
+        sky_emitter = cie_sky.envmap_emitter(int(sky_model[3:]), spec.sun_direction_world)
+    else:
+        raise ValueError(f"sky_model {sky_model!r} is not uniform, cie12 or cie13")
     raw = out_dir / "raw"
     raw.mkdir(parents=True, exist_ok=True)
     (out_dir / "mask").mkdir(exist_ok=True)
@@ -290,7 +302,12 @@ def write_augment_case(out_dir: Path, layout: Layout, site, time, position: dict
     for variant, obj in (("free", None), *((o.name, o) for o in objects)):
         c = None if obj is None else np.array([center[0], obj.radius_m, center[2]])
         for light, spp, image_seed in (("sun", spp_sun, 2 * seed), ("sky", spp_sky, 2 * seed + 1)):
-            img = _render(spec, obj, c, layout, light, spp, image_seed, max_depth)
+            cached = None if sun_renders_from is None or light != "sun" else sun_renders_from / "raw" / f"{variant}-sun.f32"
+            if cached is not None and cached.exists():
+                h, w = layout.intrinsics.height, layout.intrinsics.width
+                img = np.fromfile(cached, dtype="<f4").reshape(h, w, 3)
+            else:
+                img = _render(spec, obj, c, layout, light, spp, image_seed, max_depth, sky_emitter)
             images[(variant, light)] = img
             np.ascontiguousarray(img, dtype="<f4").tofile(raw / f"{variant}-{light}.f32")
         if obj is not None:
@@ -317,6 +334,7 @@ def write_augment_case(out_dir: Path, layout: Layout, site, time, position: dict
         "sun_apparent_zenith_deg": round(float(position["apparent_zenith_deg"]), 4),
         "shadow_region": {"sky_occlusion_min": SKY_OCCLUSION_MIN},
         "render": {"integrator": "path", "max_depth": max_depth, "spp_sun": spp_sun, "spp_sky": spp_sky, "seed": seed, "variant": mi.variant()},
+        "sky_model": sky_model,
         "objects": [{**asdict(o), "center": [round(float(center[0]), 6), o.radius_m, round(float(center[2]), 6)], "mask": f"mask/{o.name}.f32", "shadow_mask": f"mask/{o.name}-shadow.u8", "sun": f"raw/{o.name}-sun.f32", "sky": f"raw/{o.name}-sky.f32"} for o in objects],
         "free": {"sun": "raw/free-sun.f32", "sky": "raw/free-sky.f32"},
     }

@@ -15,7 +15,7 @@
  *
  *   node --import tsx bench/augment/shadowBreakdown.ts [--scenes a,b] [--camera default]
  */
-import { readFileSync } from 'node:fs';
+import { readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import { differenceCiede2000 } from 'culori';
 import { readFrameImage, readRecording } from '../../src/node/recordingFiles.js';
@@ -104,6 +104,15 @@ async function main(): Promise<void> {
   const lumbra = CONFIGURATIONS.find((c) => c.id === 'lumbra')!;
   const harness = await startBrowserHarness();
   const lines: string[] = [];
+  const summary: {
+    scene: string;
+    object: string;
+    parts: Record<string, number>;
+    truthSunBounce: number;
+    truthSkyBounce: number;
+    skyOverSunEstimate: number;
+    skyOverSunTrue: number;
+  }[] = [];
   try {
     const page = await harness.openPage('/bench/augment/augmentPage.html', { width: 320, height: 240 });
     for (const scene of scenes) {
@@ -329,12 +338,48 @@ async function main(): Promise<void> {
         const split = `sky/sun est ${(luminance(light.sky) / luminance(light.sun)).toFixed(3)} true ${(luminance(eSky) / luminance(eSun)).toFixed(3)}`;
         const line = `${scene} ${object.name} px=${region.shadowPixels} ${split} | ${parts} | ${means}\n  ${rows.map(([k, v]) => `${k}: ${v.toFixed(2)}`).join(' | ')}`;
         lines.push(line);
+        summary.push({
+          scene,
+          object: object.name,
+          parts: Object.fromEntries(rows),
+          truthSunBounce: meanY(truthSunBounce, region),
+          truthSkyBounce: meanY(truthSkyBounce, region),
+          skyOverSunEstimate: luminance(light.sky) / luminance(light.sun),
+          skyOverSunTrue: luminance(eSky) / luminance(eSun),
+        });
         process.stdout.write(line + '\n');
       }
     }
   } finally {
     await harness.close();
   }
+  // The docs' table: per scene, the mean over the objects.
+  const cols: [string, string][] = [
+    ['lumbra (page)', 'lumbra today'],
+    ['lumbra + casterAlbedo (page)', '+ `casterAlbedo`'],
+    ['σt Sl', "truth's sun term, lumbra's sky"],
+    ['σl St', "lumbra's sun term, truth's sky"],
+    ['σg Sg', 'geometry only (no bounce), true split'],
+    ['σl Sl, true split', "lumbra's σ and S, true split"],
+    ['σt St (floor)', 'floor: the true ratio on the frame'],
+  ];
+  const scenesSeen = [...new Set(summary.map((r) => r.scene))];
+  const mean = (xs: number[]): number => xs.reduce((a, b) => a + b, 0) / xs.length;
+  const table = [
+    `| scene | ${cols.map((c) => c[1]).join(' | ')} | truth's bounce: sun / sky term | E⊥sky/E⊥sun estimate (true) |`,
+    `|---|${cols.map(() => '---:').join('|')}|---:|---:|`,
+    ...scenesSeen.map((scene) => {
+      const mine = summary.filter((r) => r.scene === scene);
+      return `| ${scene} | ${cols.map(([k]) => mean(mine.map((r) => r.parts[k]!)).toFixed(2)).join(' | ')} | ${mean(mine.map((r) => r.truthSunBounce)).toFixed(3)} / ${mean(mine.map((r) => r.truthSkyBounce)).toFixed(3)} | ${mine[0]!.skyOverSunEstimate.toFixed(3)} (${mine[0]!.skyOverSunTrue.toFixed(3)}) |`;
+    }),
+    `| **mean** | ${cols.map(([k]) => mean(summary.map((r) => r.parts[k]!)).toFixed(2)).join(' | ')} | ${mean(summary.map((r) => r.truthSunBounce)).toFixed(3)} / ${mean(summary.map((r) => r.truthSkyBounce)).toFixed(3)} | |`,
+  ].join('\n');
+  console.log(table);
+  if (!parseList('--scenes'))
+    writeFileSync(
+      join(ROOT, 'bench/results/augment-shadow-breakdown.json'),
+      `${JSON.stringify({ camera: cameraName, rows: summary, table }, null, 1)}\n`,
+    );
 }
 
 await main();

@@ -31,8 +31,17 @@ bench-auto: install
 # a scene on 2 shared cores), then draws each augmentation with lumbra/three and the baselines in
 # headless Chromium and scores them (bench/augment/run.ts): bench/results/augment.json,
 # docs/augment.md's tables, docs/images/augment-fig5.png. BENCH_AUGMENT_FORCE=1 re-renders.
+# Then the CIE clear-sky set (render_truth.py --sky cie12: the same scenes under the CIE type-12
+# sky, sun renders reused; run.ts --set cie12: bench/results/augment-cie12.json), the shadow
+# breakdown (bench/results/augment-shadow-breakdown.json) and Fig. 3 (docs/images/augment-fig3.png).
 .PHONY: bench-augment
 # (The stamps by name: this file is read before groundtruth.mk and browser.mk define them.)
 bench-augment: install .venv/.groundtruth-stamp node_modules/.lumbra-chromium.stamp
 	$(GT_ENV) $(GT_PYTHON) bench/augment/render_truth.py $(if $(BENCH_AUGMENT_FORCE),--force,)
 	node --import tsx bench/augment/run.ts
+	$(GT_ENV) $(GT_PYTHON) bench/augment/render_truth.py --sky cie12 $(if $(BENCH_AUGMENT_FORCE),--force,)
+	node --import tsx bench/augment/run.ts --set cie12 --configs $(AUGMENT_CIE_CONFIGS)
+	node --import tsx bench/augment/shadowBreakdown.ts
+	node --import tsx bench/augment/fig3.ts
+
+AUGMENT_CIE_CONFIGS := lumbra-caster,lumbra-caster-cie,ground-albedo-bounce-environment-caster,ground-albedo-bounce-environment-caster-cie

@@ -66,6 +66,9 @@ export function cieRelativeLuminance(
   return (indicatrix(chi, p) * gradation(elementWorld[1]!, p)) / (indicatrix(zenithSun, p) * gradation(1, p));
 }
 
+/** Reused by cieSkyLightWeights, so that it allocates nothing. */
+const SCRATCH_ELEMENT = new Float32Array(3);
+
 /**
  * Per-light weights w_i for N sky lights (directions x y z per light, unit, y up) so that light
  * i carries E⊥sky·w_i/W (Eq. 14 with the CIE sky's relative radiance) and the level ground still
@@ -82,7 +85,7 @@ export function cieSkyLightWeights(
   if (target.length < count) throw new RangeError(`target holds ${target.length} weights, needs ${count}`);
   let weighted = 0;
   let plain = 0;
-  const element: [number, number, number] = [0, 0, 0];
+  const element = SCRATCH_ELEMENT;
   for (let i = 0; i < count; i++) {
     element[0] = directionsWorld[3 * i]!;
     element[1] = directionsWorld[3 * i + 1]!;

@@ -61,3 +61,29 @@ describe('CIE standard general sky (CIE S 011/E:2003)', () => {
     expect(() => cieRelativeLuminance(7 as 12, [0, 1, 0], [0, 1, 0])).toThrow(RangeError);
   });
 });
+
+describe("DaylightRig's skyModel option (construction and weights, no GL)", () => {
+  it('rejects an unknown model with a RangeError', async () => {
+    const { DaylightRig } = await import('../../src/three/daylightRig.js');
+    expect(() => new DaylightRig({ skyModel: 'perez' as never })).toThrow(RangeError);
+  });
+
+  it("puts the CIE weights of the current sun in the frames texture's w, 1 for 'uniform'", async () => {
+    const { DaylightRig } = await import('../../src/three/daylightRig.js');
+    const sun = dir(35, 120);
+    const n = 32;
+    const weightsOf = (rig: InstanceType<typeof DaylightRig>): number[] => {
+      const data = (rig.uniforms.lumbraSkyFrames.value!.image as { data: Float32Array }).data;
+      return Array.from({ length: n }, (_, i) => data[4 * (n + i) + 3]!);
+    };
+    const cie = new DaylightRig({ skyLightCount: n, skyModel: 'cie-clear' });
+    cie.setSunDirectionWorld(sun[0], sun[1], sun[2]);
+    const want = cieSkyLightWeights(12, skyLightDirections(n), n, sun, new Float32Array(n));
+    weightsOf(cie).forEach((w, i) => expect(w).toBeCloseTo(want[i]!, 5));
+    const uniform = new DaylightRig({ skyLightCount: n });
+    uniform.setSunDirectionWorld(sun[0], sun[1], sun[2]);
+    expect(weightsOf(uniform)).toEqual(new Array(n).fill(1));
+    cie.dispose();
+    uniform.dispose();
+  });
+});

@@ -44,4 +44,4 @@ bench-augment: install .venv/.groundtruth-stamp node_modules/.lumbra-chromium.st
 	node --import tsx bench/augment/shadowBreakdown.ts
 	node --import tsx bench/augment/fig3.ts
 
-AUGMENT_CIE_CONFIGS := lumbra-caster,lumbra-caster-cie,ground-albedo-bounce-environment-caster,ground-albedo-bounce-environment-caster-cie
+AUGMENT_CIE_CONFIGS := ground-albedo-bounce-environment-caster,ground-albedo-bounce-environment-caster-cie

@@ -62,8 +62,8 @@ float lumbraSkyTileVisibility( int i, vec3 l, float radius, vec3 centre, vec3 po
 
 // x: Σ w_i σ_i (n·l_i)⁺, y: Σ (n·l_i)⁺ over the sky lights; times E⊥sky / W they are the sky's
 // irradiance with and without the casters (Eq. 14, 15; w_i = 1 for the uniform sky, else the
-// rig's skyModel weights, normalised so that level ground still gets E⊥sky). faceNormalWorld offsets the lookup by
-// one shadow-map texel against acne.
+// rig's skyModel weights, normalised so that level ground still gets E⊥sky).
+// faceNormalWorld offsets the lookup by one shadow-map texel against acne.
 vec2 lumbraSkyCosineSums( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalWorld, bool shadowed ) {
 	vec2 sums = vec2( 0.0 );
 	for ( int i = 0; i < LUMBRA_MAX_SKY_LIGHTS; i ++ ) {

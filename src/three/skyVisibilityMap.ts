@@ -1,6 +1,6 @@
 /**
- * A planar shadow catcher's baked sky visibility (see shaders/skyVisibilityMapShader.ts): an R8
- * texture over the catcher's local xz-plane, re-baked by the rig's `update()` whenever the sky
+ * A planar shadow catcher's baked sky visibility (see shaders/skyVisibilityMapShader.ts): an RG8
+ * texture (the weighted and the geometric share) over the catcher's local xz-plane, re-baked by the rig's `update()` whenever the sky
  * shadows or the catcher have changed, and never otherwise.
  */
 import {
@@ -10,7 +10,7 @@ import {
   Matrix4,
   Mesh,
   OrthographicCamera,
-  RedFormat,
+  RGFormat,
   Scene,
   ShaderMaterial,
   UnsignedByteType,
@@ -50,7 +50,7 @@ export class SkyVisibilityMap {
 
   constructor(sizePx: number, rigUniforms: DaylightUniforms) {
     this.target = new WebGLRenderTarget(sizePx, sizePx, {
-      format: RedFormat,
+      format: RGFormat,
       type: UnsignedByteType,
       minFilter: LinearFilter,
       magFilter: LinearFilter,

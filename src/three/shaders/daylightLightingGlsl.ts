@@ -64,8 +64,10 @@ float lumbraSkyTileVisibility( int i, vec3 l, float radius, vec3 centre, vec3 po
 // irradiance with and without the casters (Eq. 14, 15; w_i = 1 for the uniform sky, else the
 // rig's skyModel weights, normalised so that level ground still gets E⊥sky).
 // faceNormalWorld offsets the lookup by one shadow-map texel against acne.
-vec2 lumbraSkyCosineSums( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalWorld, bool shadowed ) {
-	vec2 sums = vec2( 0.0 );
+// The same sums and, z, the unweighted Σ σ_i (n·l_i)⁺: the geometric share the casters leave,
+// whatever the sky's radiance (the catcher's caster bounce needs the hidden solid angle).
+vec3 lumbraSkyCosineSums3( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalWorld, bool shadowed ) {
+	vec3 sums = vec3( 0.0 );
 	for ( int i = 0; i < LUMBRA_MAX_SKY_LIGHTS; i ++ ) {
 		if ( i >= lumbraSkyLightCount ) break;
 		vec4 lightAndRadius = texelFetch( lumbraSkyFrames, ivec2( i, 0 ), 0 );
@@ -78,9 +80,13 @@ vec2 lumbraSkyCosineSums( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalW
 			visibility = lumbraSkyTileVisibility( i, lightAndRadius.xyz, lightAndRadius.w, centreAndWeight.xyz, positionWorld + faceNormalWorld * texelWorld );
 		}
 		// w_i: the light's share of the sky's radiance (1: the uniform sky of Eq. 14).
-		sums += vec2( centreAndWeight.w * cosine * visibility, cosine );
+		sums += vec3( centreAndWeight.w * cosine * visibility, cosine, cosine * visibility );
 	}
 	return sums;
+}
+
+vec2 lumbraSkyCosineSums( vec3 positionWorld, vec3 normalWorld, vec3 faceNormalWorld, bool shadowed ) {
+	return lumbraSkyCosineSums3( positionWorld, normalWorld, faceNormalWorld, shadowed ).xy;
 }
 
 ${UNOCCLUDED_SKY_VISIBILITY_GLSL}

@@ -79,17 +79,21 @@ void main() {
 	// The catcher never casts, so it cannot shadow itself: no normal offset.
 	vec3 sunAfter = sunBefore * lumbraSunVisibility( vLumbraPositionWorld, vec3( 0.0 ) );
 	#ifdef LUMBRA_SKY_VISIBILITY_MAP
-		float skyShare = texture2D( lumbraSkyVisibilityMap, lumbraSkyMapUv( vLumbraPositionLocalXz ) ).r;
-		vec2 sky = vec2( skyShare, 1.0 ) * lumbraSkyCosineSumBefore;
+		vec2 skyShares = texture2D( lumbraSkyVisibilityMap, lumbraSkyMapUv( vLumbraPositionLocalXz ) ).rg;
+		vec2 sky = vec2( skyShares.x, 1.0 ) * lumbraSkyCosineSumBefore;
+		float geometricShare = skyShares.y;
 	#else
-		vec2 sky = lumbraSkyCosineSums( vLumbraPositionWorld, n, vec3( 0.0 ), true );
+		vec3 sums = lumbraSkyCosineSums3( vLumbraPositionWorld, n, vec3( 0.0 ), true );
+		vec2 sky = sums.xy;
+		float geometricShare = sums.y > 0.0 ? sums.z / sums.y : 1.0;
 	#endif
 	// Before: V*_s times the unoccluded sky of the tilt; after: times the share the casters leave.
 	vec3 skyBefore = lumbraSkyVisibilityBefore * lumbraSkyIrradianceOn( n, vec2( 1.0 ) );
 	vec3 before = sunBefore + skyBefore;
 	vec3 after = sunAfter + lumbraSkyVisibilityBefore * lumbraSkyIrradianceOn( n, sky );
 	#ifdef LUMBRA_CASTER_BOUNCE
-		float hidden = lumbraUnoccludedSkyVisibility( n ) * ( sky.y > 0.0 ? 1.0 - sky.x / sky.y : 0.0 );
+		// F: the geometric share of the hemisphere the casters hide (not the sky's weighted one).
+		float hidden = lumbraUnoccludedSkyVisibility( n ) * ( 1.0 - geometricShare );
 		vec3 shadeShare = vec3(
 			before.r > 0.0 ? skyBefore.r / before.r : 1.0,
 			before.g > 0.0 ? skyBefore.g / before.g : 1.0,

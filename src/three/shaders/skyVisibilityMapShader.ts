@@ -43,8 +43,10 @@ ${SKY_MAP_WARP}
 void main() {
 	vec2 xz = lumbraSkyMapPositionLocal( vLumbraMapUv );
 	vec3 positionWorld = ( lumbraCatcherMatrixWorld * vec4( xz.x, 0.0, xz.y, 1.0 ) ).xyz;
-	vec2 sums = lumbraSkyCosineSums( positionWorld, lumbraCatcherNormalWorld, vec3( 0.0 ), true );
-	gl_FragColor = vec4( sums.y > 0.0 ? sums.x / sums.y : 1.0, 0.0, 0.0, 1.0 );
+	vec3 sums = lumbraSkyCosineSums3( positionWorld, lumbraCatcherNormalWorld, vec3( 0.0 ), true );
+	// r: the sky's share with its radiance weights; g: the geometric share (the same for the
+	// uniform sky), which the caster bounce needs.
+	gl_FragColor = sums.y > 0.0 ? vec4( sums.x / sums.y, sums.z / sums.y, 0.0, 1.0 ) : vec4( 1.0, 1.0, 0.0, 1.0 );
 }
 `,
 });

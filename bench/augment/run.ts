@@ -101,7 +101,10 @@ async function main(): Promise<void> {
   ) as string[];
   const scenes = parseList('--scenes') ?? listed;
   const configIds = parseList('--configs');
-  const configs = CONFIGURATIONS.filter((c) => !configIds || configIds.includes(c.id));
+  // The CIE-sky rows belong to the CIE set (their truth has that sky): off the main set by default.
+  const configs = CONFIGURATIONS.filter((c) =>
+    configIds ? configIds.includes(c.id) : SET !== undefined || !c.id.endsWith('-cie'),
+  );
   const started = performance.now();
   const harness = await startBrowserHarness();
   const rows: ResultRow[] = [];

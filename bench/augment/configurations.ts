@@ -106,6 +106,11 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
     render: { kind: 'lumbra' },
   },
   {
+    id: 'lumbra-caster',
+    label: "lumbra today + the catcher's `casterAlbedo` (the object's reflected light on the ground)",
+    render: { kind: 'lumbra', casterBounce: true },
+  },
+  {
     id: 'lumbra-mean-albedo-ground',
     label: "lumbra today, Eq. 10's ρ̄ = the ground's albedo (meanAlbedo)",
     estimate: { meanAlbedo: groundAlbedoKnown },
@@ -146,6 +151,30 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
     label: 'lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment`',
     estimate: { groundAlbedo: groundAlbedoKnown },
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {} },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster',
+    label:
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + the catcher's `casterAlbedo` (the object's light on the ground)",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+  },
+  {
+    id: 'lumbra-caster-cie',
+    label: "lumbra today + `casterAlbedo` + the rig's `skyModel: 'cie-clear'` (CIE clear sky, type 12)",
+    render: { kind: 'lumbra', rig: { skyModel: 'cie-clear' }, casterBounce: true },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster-cie',
+    label:
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + `skyModel: 'cie-clear'`",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: {
+      kind: 'lumbra',
+      rig: { groundBounce: true, skyModel: 'cie-clear' },
+      environment: {},
+      casterBounce: true,
+    },
   },
   {
     id: 'truth-light',

@@ -42,7 +42,7 @@ export interface ShadowCatcherOptions {
    * The augmentation's diffuse albedo (linear; one number or r, g, b in [0, 1]): the catcher then
    * adds the light the virtual objects reflect onto the surface where they hide its sky
    * (shaders/casterBounceGlsl.ts: a Lambertian sphere at the casters' bounding centre). Default:
-   * none (the shader is then the plain Eq. 15 one).
+   * none (the shader is then the plain Eq. 15 one). `catcher.casterAlbedo` changes it later.
    */
   casterAlbedo?: number | ArrayLike<number>;
 }
@@ -56,6 +56,8 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   readonly skyVisibilityMap: SkyVisibilityMap | null;
   private readonly rig: DaylightRig;
   private readonly background: VideoBackground;
+  /** Whether the program has the bounce term (LUMBRA_CASTER_BOUNCE). */
+  private casterBounce = false;
 
   constructor(rig: DaylightRig, background: VideoBackground, options: ShadowCatcherOptions = {}) {
     let geometry = options.geometry;
@@ -70,11 +72,10 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     const own = UniformsUtils.clone(SHADOW_CATCHER_SHADER.uniforms) as Record<string, IUniform>;
     own.lumbraSunVisibilityBefore!.value = options.sunVisibilityBefore ?? 1;
     own.lumbraSkyVisibilityBefore!.value = options.skyVisibilityBefore ?? 1;
-    const casterAlbedo = options.casterAlbedo === undefined ? null : albedoRgb(options.casterAlbedo);
-    if (casterAlbedo) {
-      own.lumbraCasterAlbedo = { value: casterAlbedo };
-      own.lumbraCasterSphere = { value: new Vector4(0, 0, 0, 0) };
-    }
+    // Always present (unused by a program without LUMBRA_CASTER_BOUNCE), so that the term can be
+    // switched on after construction by a define alone.
+    own.lumbraCasterAlbedo = { value: new Color(0, 0, 0) };
+    own.lumbraCasterSphere = { value: new Vector4(0, 0, 0, 0) };
     const material = new ShaderMaterial({
       name: SHADOW_CATCHER_SHADER.name,
       // Own uniforms cloned; the rig's and the video's shared by reference.
@@ -84,13 +85,13 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
       defines: {
         ...(background.decode === 'shader' ? { LUMBRA_VIDEO_DECODE_IN_SHADER: '' } : {}),
         ...(skyVisibilityMap ? { LUMBRA_SKY_VISIBILITY_MAP: '' } : {}),
-        ...(casterAlbedo ? { LUMBRA_CASTER_BOUNCE: '' } : {}),
       },
     });
     super(geometry, material);
     this.rig = rig;
     this.background = background;
     this.skyVisibilityMap = skyVisibilityMap;
+    if (options.casterAlbedo !== undefined) this.casterAlbedo = options.casterAlbedo;
     if (skyVisibilityMap) rig.addSkyShadowDependent(this);
     this.name = 'ShadowCatcher';
     this.castShadow = false; // a real surface: it receives, never casts
@@ -101,8 +102,8 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   override onBeforeRender(renderer: WebGLRenderer): void {
     checkWebGLRenderer(renderer, this, 'the ShadowCatcher');
     setVideoDecodeDefine(this.material, this.background.decode);
-    const sphere = this.material.uniforms.lumbraCasterSphere as IUniform<Vector4> | undefined;
-    if (sphere) {
+    if (this.casterBounce) {
+      const sphere = this.material.uniforms.lumbraCasterSphere as IUniform<Vector4>;
       // The reflecting sphere the bounce light assumes: the casters' box centre, its mean
       // half-extent as radius (a sphere's own radius for a sphere; the bounding sphere would be
       // √3 too wide).
@@ -138,19 +139,34 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
 
   /**
    * The augmentation's albedo for its bounce light (linear r, g, b; a copy), or null when the
-   * catcher was made without `casterAlbedo`. Set it to follow a changed model (only on a catcher
-   * made with the option: the shader has the term or has not).
+   * term is off. Set one number or r, g, b in [0, 1] (validated like the option; the catcher's
+   * state is unchanged when it throws) to follow the model, e.g. once its glTF has loaded, or
+   * null to take the term out. Changing the albedo is one uniform (no allocation, no new
+   * program); switching the term on or off changes the program (three.js compiles the other
+   * variant once, when first drawn, unless it is still cached): make the catcher with the option
+   * (0 if the model is not known yet) where it will be set later, so that the term is compiled
+   * with the rest of the scene. Albedo 0 adds exactly nothing (the same floats as off).
    */
   get casterAlbedo(): [number, number, number] | null {
-    const u = this.material.uniforms.lumbraCasterAlbedo as IUniform<Color> | undefined;
-    return u ? [u.value.r, u.value.g, u.value.b] : null;
+    if (!this.casterBounce) return null;
+    const value = (this.material.uniforms.lumbraCasterAlbedo as IUniform<Color>).value;
+    return [value.r, value.g, value.b];
   }
 
-  set casterAlbedo(value: number | ArrayLike<number>) {
-    const u = this.material.uniforms.lumbraCasterAlbedo as IUniform<Color> | undefined;
-    if (!u)
-      throw new Error('ShadowCatcher.casterAlbedo: this catcher was made without the casterAlbedo option');
-    u.value.copy(albedoRgb(value));
+  set casterAlbedo(value: number | ArrayLike<number> | null) {
+    const defines = this.material.defines as Record<string, string>;
+    if (value === null) {
+      if (!this.casterBounce) return;
+      delete defines.LUMBRA_CASTER_BOUNCE;
+      this.casterBounce = false;
+      this.material.needsUpdate = true;
+      return;
+    }
+    setAlbedoRgb((this.material.uniforms.lumbraCasterAlbedo as IUniform<Color>).value, value);
+    if (this.casterBounce) return;
+    defines.LUMBRA_CASTER_BOUNCE = '';
+    this.casterBounce = true;
+    this.material.needsUpdate = true;
   }
 
   /** @internal Called by the rig's `update()`. */
@@ -187,14 +203,30 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   }
 }
 
-/** One albedo or three, each a finite number in [0, 1], as a Color; else a RangeError. */
-function albedoRgb(value: number | ArrayLike<number>): Color {
-  const rgb = typeof value === 'number' ? [value, value, value] : Array.from(value);
-  if (rgb.length !== 3 || !rgb.every((x) => Number.isFinite(x) && x >= 0 && x <= 1))
+/**
+ * Writes one albedo or three, each a finite number in [0, 1], into `target`; else a RangeError
+ * and `target` untouched. Allocates only to word the error.
+ */
+function setAlbedoRgb(target: Color, value: number | ArrayLike<number>): void {
+  const single = typeof value === 'number';
+  const ok = single
+    ? isAlbedo(value)
+    : value !== null &&
+      typeof value === 'object' &&
+      value.length === 3 &&
+      isAlbedo(value[0]) &&
+      isAlbedo(value[1]) &&
+      isAlbedo(value[2]);
+  if (!ok)
     throw new RangeError(
-      `casterAlbedo ${JSON.stringify(typeof value === 'number' ? value : rgb)} is not a number or three numbers in [0, 1]`,
+      `casterAlbedo ${JSON.stringify(single || value === null || value === undefined ? value : Array.from(value as ArrayLike<unknown>))} is not a number or three numbers in [0, 1]`,
     );
-  return new Color(rgb[0]!, rgb[1]!, rgb[2]!);
+  if (single) target.setRGB(value, value, value);
+  else target.setRGB(value[0]!, value[1]!, value[2]!);
+}
+
+function isAlbedo(x: unknown): x is number {
+  return typeof x === 'number' && Number.isFinite(x) && x >= 0 && x <= 1;
 }
 
 function clamp01(value: number): number {

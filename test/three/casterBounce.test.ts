@@ -15,7 +15,9 @@
  * hemisphere, F, taken from the catcher's own sky lights (F_lights = 1 − ratio without the
  * option, measured in the same run) instead of the exact F = (R/D)³, i.e. exact × F_lights/F.
  * With it off the catcher is the plain Eq. 15 one: the same floats as a catcher without the
- * option, and albedo 0 adds nothing.
+ * option, and albedo 0 adds nothing. Set after construction (`catcher.casterAlbedo = ρ`, after the
+ * catcher has been drawn without it) it renders the same floats as given at construction, a
+ * change of albedo makes no new program, and null takes the term out again.
  */
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
@@ -82,16 +84,29 @@ function sphereIrradiance(x: number, z: number): { irradiance: number; coverage:
   return { irradiance, coverage };
 }
 
+type SkyOcclusion = ReturnType<ThreeScenarios['skyOcclusion']>;
+const COMMON = { skyLightCounts: [128], radius: R, halfWidth: HALF_WIDTH, size: SIZE, video: V };
+const RGB: [number, number, number] = [ALBEDO, 0.3, 0.1]; // red as ALBEDO: the red floats as ALBEDO's
+
 describe('ShadowCatcher casterAlbedo: the augmentation lights the ground it shades', () => {
-  it('adds the light a Lambertian sphere reflects, within 2 % of the exact integral (F from the sky lights)', async () => {
-    const common = { skyLightCounts: [128], radius: R, halfWidth: HALF_WIDTH, size: SIZE, video: V };
-    const plain = await run('skyOcclusion', common);
-    const zero = await run('skyOcclusion', { ...common, casterAlbedo: 0 });
-    const lit = await run('skyOcclusion', { ...common, casterAlbedo: ALBEDO });
-    expect(lit.shaderErrors).toEqual([]);
-    expect(lit.glErrors).toEqual([]);
-    // Off and albedo 0 change nothing.
-    expect(zero.images[0]!.red).toEqual(plain.images[0]!.red);
+  // Two catchers, each drawn several times: made without the option (images: plain; then set to
+  // ALBEDO, 0, RGB, null), and made with ALBEDO (images: lit; then set to 0, null).
+  let later: SkyOcclusion;
+  let atStart: SkyOcclusion;
+  beforeAll(async () => {
+    later = await run('skyOcclusion', { ...COMMON, casterAlbedoAfterwards: [ALBEDO, 0, RGB, null] });
+    atStart = await run('skyOcclusion', {
+      ...COMMON,
+      casterAlbedo: ALBEDO,
+      casterAlbedoAfterwards: [0, null],
+    });
+  }, 180_000);
+
+  it('adds the light a Lambertian sphere reflects, within 2 % of the exact integral (F from the sky lights)', () => {
+    const plain = { images: [later.images[0]!] };
+    const lit = { images: [atStart.images[0]!] };
+    expect(atStart.shaderErrors).toEqual([]);
+    expect(atStart.glErrors).toEqual([]);
     let worst = 0;
     let count = 0;
     for (let py = 0; py < SIZE; py += 2) {
@@ -114,6 +129,26 @@ describe('ShadowCatcher casterAlbedo: the augmentation lights the ground it shad
     expect(worst).toBeLessThan(0.02); // measured 0.3 %
   });
 
+  it('set after construction renders the same floats as given at construction; 0 and null as none', () => {
+    expect(later.shaderErrors).toEqual([]);
+    expect(later.glErrors).toEqual([]);
+    const [plain, setLit, setZero, setRgb, setOff] = later.images;
+    const [lit, litZero, litOff] = atStart.images;
+    expect(plain!.casterAlbedo).toBeNull();
+    // The term is really in: the sphere's light raises the shadow.
+    expect(lit!.red.some((x, i) => x > plain!.red[i]! + 1e-3)).toBe(true);
+    expect(setLit!.red).toEqual(lit!.red);
+    expect(setLit!.casterAlbedo?.map((c) => Number(c.toFixed(6)))).toEqual([ALBEDO, ALBEDO, ALBEDO]);
+    expect(setRgb!.red).toEqual(lit!.red);
+    // Albedo 0 (the term still in) and null (the term out) are the plain catcher, float for float.
+    for (const image of [setZero, setOff, litZero, litOff]) expect(image!.red).toEqual(plain!.red);
+    expect(setOff!.casterAlbedo).toBeNull();
+    expect(litOff!.casterAlbedo).toBeNull();
+    // A change of albedo is a uniform: no program is added.
+    expect(setZero!.programs).toBe(setLit!.programs);
+    expect(setRgb!.programs).toBe(setLit!.programs);
+  });
+
   it('rejects an albedo that is not a number or three in [0, 1]', async () => {
     // Construction only (no GL needed): the real rig and background.
     const rig = new DaylightRig();
@@ -123,7 +158,30 @@ describe('ShadowCatcher casterAlbedo: the augmentation lights the ground it shad
       expect(() => new ShadowCatcher(rig, background, { casterAlbedo: bad })).toThrow(RangeError);
     const catcher = new ShadowCatcher(rig, background, { casterAlbedo: [0.6, 0.12, 0.06] });
     expect(catcher.casterAlbedo?.map((c) => Number(c.toFixed(6)))).toEqual([0.6, 0.12, 0.06]);
-    expect(new ShadowCatcher(rig, background).casterAlbedo).toBeNull();
+    const plain = new ShadowCatcher(rig, background);
+    expect(plain.casterAlbedo).toBeNull();
+    // The setter checks like the option and leaves the catcher as it was when it throws.
+    for (const bad of [1.5, -0.1, Number.NaN, [0.5, 0.5], [0.5, 0.5, 2], 'red' as unknown as number]) {
+      expect(() => (plain.casterAlbedo = bad)).toThrow(RangeError);
+      expect(() => (catcher.casterAlbedo = bad)).toThrow(RangeError);
+    }
+    expect(plain.casterAlbedo).toBeNull();
+    expect(plain.material.defines.LUMBRA_CASTER_BOUNCE).toBeUndefined();
+    expect(catcher.casterAlbedo?.map((c) => Number(c.toFixed(6)))).toEqual([0.6, 0.12, 0.06]);
+    // On: the define and one program change; a new albedo is the uniform alone.
+    const version = plain.material.version;
+    plain.casterAlbedo = new Float32Array([0.25, 0.5, 1]);
+    expect(plain.casterAlbedo).toEqual([0.25, 0.5, 1]);
+    expect(plain.material.defines.LUMBRA_CASTER_BOUNCE).toBe('');
+    expect(plain.material.version).toBe(version + 1);
+    plain.casterAlbedo = 0.4;
+    expect(plain.casterAlbedo?.map((c) => Number(c.toFixed(6)))).toEqual([0.4, 0.4, 0.4]);
+    expect(plain.material.version).toBe(version + 1);
+    plain.casterAlbedo = null;
+    expect(plain.casterAlbedo).toBeNull();
+    expect(plain.material.defines.LUMBRA_CASTER_BOUNCE).toBeUndefined();
+    expect(plain.material.version).toBe(version + 2);
+    plain.dispose();
     catcher.dispose();
     background.dispose();
     texture.dispose();

@@ -258,7 +258,12 @@ const scenarios = {
     skyVisibilityMapSizePx?: number;
     instanced?: boolean;
     /** The catcher's casterAlbedo option (absent: not set). */
-    casterAlbedo?: number;
+    casterAlbedo?: number | Rgb;
+    /**
+     * After the renders above, for each entry: `catcher.casterAlbedo` set to it, then one more
+     * render at the last sky light count (appended to `images`).
+     */
+    casterAlbedoAfterwards?: (number | Rgb | null)[];
     /** The video's linear value (default 1). */
     video?: number;
   }) {
@@ -298,8 +303,13 @@ const scenarios = {
     const scene = new Scene();
     scene.add(rig, background, catcher, sphere);
     const camera = topDownCamera(args.halfWidth);
-    const images: { skyLightCount: number; red: number[]; programs: number }[] = [];
-    for (const count of args.skyLightCounts) {
+    const images: {
+      skyLightCount: number;
+      red: number[];
+      programs: number;
+      casterAlbedo: Rgb | null;
+    }[] = [];
+    const draw = (count: number): void => {
       rig.skyLightCount = count;
       rig.update(renderer, Infinity);
       renderer.setRenderTarget(target);
@@ -309,7 +319,13 @@ const scenarios = {
         skyLightCount: count,
         red: rgba.filter((_, i) => i % 4 === 0),
         programs: renderer.info.programs?.length ?? -1,
+        casterAlbedo: catcher.casterAlbedo,
       });
+    };
+    for (const count of args.skyLightCounts) draw(count);
+    for (const albedo of args.casterAlbedoAfterwards ?? []) {
+      catcher.casterAlbedo = albedo;
+      draw(args.skyLightCounts[args.skyLightCounts.length - 1]!);
     }
     renderer.setRenderTarget(null);
     const gl = renderer.getContext();

@@ -88,6 +88,16 @@ export interface LumbraPageApi {
   plot(): PlotView;
   /** The V label on each outlined patch (app/src/view/patchLabels.ts): its text and the V it shows. */
   patchLabels(): PatchLabelView[];
+  /**
+   * The shadow catcher's `casterAlbedo` (linear r, g, b): the placed object's area-weighted diffuse
+   * albedo (app/src/view/objectAlbedo.ts), set when an object is placed; null when the term is off.
+   */
+  casterAlbedo(): Vec3 | null;
+  /**
+   * Overrides the catcher's `casterAlbedo` until the next object is placed: one number or r, g, b
+   * in [0, 1] (else a RangeError), or null to take the bounce term out (the plain Eq. 15 catcher).
+   */
+  setCasterAlbedo(albedo: number | Vec3 | null): void;
   /** GPU objects alive (three.js `renderer.info`), for leak checks. */
   stats(): { geometries: number; textures: number; programs: number };
 }

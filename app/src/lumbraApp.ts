@@ -233,6 +233,10 @@ export class LumbraApp implements AppContext {
       startHeadingCalibration: () => this.mode?.startHeadingCalibration?.(),
       plot: () => this.hud.plot.view(),
       patchLabels: () => this.view.patchLabels.snapshot(),
+      casterAlbedo: () => this.view.catcher.casterAlbedo,
+      setCasterAlbedo: (albedo: number | Vec3 | null) => {
+        this.view.catcher.casterAlbedo = albedo;
+      },
       stats: () => {
         const info = this.view.renderer.info;
         return {

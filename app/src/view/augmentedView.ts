@@ -33,6 +33,7 @@ import {
 import { DaylightRig, ShadowCatcher, VideoBackground, type DaylightInput } from '../../../src/three/index.js';
 import { FrameCamera } from './frameCamera.js';
 import { PatchLabels } from './patchLabels.js';
+import { meanDiffuseAlbedo } from './objectAlbedo.js';
 import { SceneObject } from './sceneObject.js';
 
 /** Side of the shadow catcher around the object, metres: the object's shadow at a low sun fits. */
@@ -61,6 +62,7 @@ export class AugmentedView {
   private compiling: Promise<void> | null = null;
   private readonly groundNormal = new Vector3(0, 1, 0);
   private readonly groundPoint = new Vector3();
+  private readonly casterAlbedo: Vec3 = [0, 0, 0];
 
   constructor(canvas: HTMLCanvasElement, options: AugmentedViewOptions) {
     this.renderer = new WebGLRenderer({
@@ -77,7 +79,9 @@ export class AugmentedView {
     this.background = new VideoBackground(this.frameTexture, { decode: 'shader' });
     // Screen uv (origin bottom left) → texture uv (row 0 = image top): v ↦ 1 − v.
     this.background.videoUniforms.lumbraVideoUvTransform.value.set(1, 0, 0, 0, -1, 1, 0, 0, 1);
-    this.catcher = new ShadowCatcher(this.rig, this.background, { size: CATCHER_SIZE_M });
+    // The bounce term is compiled in from the start (albedo 0 adds nothing) so that each object
+    // placed sets a uniform only (setObjectContent), never a new program mid-session.
+    this.catcher = new ShadowCatcher(this.rig, this.background, { size: CATCHER_SIZE_M, casterAlbedo: 0 });
     this.object = new SceneObject(this.rig);
     this.rig.shadowCasters = this.object;
     this.scene.add(this.background, this.rig, this.catcher, this.object, this.patchLabels.group);
@@ -136,6 +140,9 @@ export class AugmentedView {
   setObjectContent(object: Object3D, scale = 1): void {
     object.scale.multiplyScalar(scale);
     this.object.setContent(object);
+    // The catcher's bounce light takes the object's own albedo (objectAlbedo.ts); 0 for an
+    // object with no coloured mesh (no bounce rather than a guessed one).
+    this.catcher.casterAlbedo = meanDiffuseAlbedo(object, this.casterAlbedo) ?? 0;
   }
 
   /**

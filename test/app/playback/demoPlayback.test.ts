@@ -190,6 +190,11 @@ describe('the demo on the bundled sample', () => {
   it('shows the virtual shadow with the predicted colour in the sun, and fainter under the cloud', async () => {
     const sunny = await playTo(page, 30, 60);
     expect(sunny.status).not.toBe('held');
+    // The app's catcher adds the apple's reflected light (its casterAlbedo, the apple's red):
+    // taken out here, the catcher is the plain Eq. 15 one whose colour the prediction is.
+    const apple = await page.evaluate(() => window.lumbra!.casterAlbedo());
+    expect(apple).not.toBeNull();
+    await page.evaluate(() => window.lumbra!.setCasterAlbedo(null));
     const inSun = await shadowRatios(page);
     const predicted = predictedShadowRatio(sunny);
     console.log(
@@ -200,6 +205,16 @@ describe('the demo on the bundled sample', () => {
     expect(Math.abs(inSun.bOverG / (predicted[2] / predicted[1]) - 1)).toBeLessThan(0.05);
     // The object also hides sky from its shadow (V < 1): never lighter than V = 1 predicts.
     expect(inSun.coreG).toBeLessThan(predicted[1] + 0.03);
+    // With the apple's albedo back, its red light reddens the core (the contact shadow, where it
+    // hides most of the sky); it reflects almost no green or blue, so b/g stays.
+    await page.evaluate((albedo) => window.lumbra!.setCasterAlbedo(albedo), apple);
+    const withBounce = await shadowRatios(page);
+    console.log(
+      `shadow in the sun with the apple's bounce (casterAlbedo ${apple!.map((c) => c.toFixed(4)).join(' ')}): core ${withBounce.coreR.toFixed(3)} ${withBounce.coreG.toFixed(3)} ${withBounce.coreB.toFixed(3)}; r/g ${withBounce.rOverG.toFixed(3)}, b/g ${withBounce.bOverG.toFixed(3)}`,
+    );
+    expect(withBounce.rOverG).toBeGreaterThan(1.2 * inSun.rOverG);
+    expect(Math.abs(withBounce.bOverG / inSun.bOverG - 1)).toBeLessThan(0.05);
+    await page.evaluate(() => window.lumbra!.setCasterAlbedo(null));
 
     const cloudy = await playTo(page, 130, 160);
     const underCloud = await shadowRatios(page);

@@ -10,16 +10,78 @@
  * thirds of the say. × (1 − metalness): the catcher's term is Lambertian, and a metal's base
  * colour is its specular colour, not a diffuse albedo (the same rule as bench/augment's rows).
  *
- * The colour factor only: base colour textures and vertex colours are not read (they would need
- * the image's pixels; a textured glTF counts as its factor, white by default in glTF 2.0).
- * Runs once per object placed (allocation-free but for the traversal), never per frame.
+ * A base colour texture (`map`) counts by the mean of its texels, decoded to linear (an sRGB
+ * texture by the sRGB transfer function), times the colour factor: the texels' mean, not the
+ * surface's (the UV mapping's stretch is not weighted), read from a copy at most
+ * TEXTURE_SAMPLE_SIZE_PX wide (the browser's downscale averages sRGB codes: a small bias on
+ * textures of strong contrast). Vertex colours are not read.
+ * Runs once per object placed (a small canvas, made once), never per frame.
  */
-import { Vector3, type BufferAttribute, type Material, type Mesh, type Object3D } from 'three';
+import {
+  SRGBColorSpace,
+  Vector3,
+  type BufferAttribute,
+  type Material,
+  type Mesh,
+  type Object3D,
+  type Texture,
+} from 'three';
 import type { Vec3 } from '../../../src/index.js';
 
 interface ColouredMaterial extends Material {
   color: { r: number; g: number; b: number };
   metalness?: number;
+  map?: Texture | null;
+}
+
+/** Textures are averaged from a copy at most this many pixels on a side. */
+export const TEXTURE_SAMPLE_SIZE_PX = 64;
+
+let sampleContext: OffscreenCanvasRenderingContext2D | null = null;
+
+function srgbToLinear(code: number): number {
+  const x = code / 255;
+  return x <= 0.04045 ? x / 12.92 : ((x + 0.055) / 1.055) ** 2.4;
+}
+
+/**
+ * The mean linear colour of `texture`'s image into `target`, or false when it has no image
+ * that a 2D canvas can draw (then the texture is left out: the factor alone counts).
+ */
+function textureMean(texture: Texture, target: Vec3): boolean {
+  const image = texture.image as CanvasImageSource & { width?: number; height?: number };
+  const width = image?.width ?? 0;
+  const height = image?.height ?? 0;
+  if (!(width > 0 && height > 0) || typeof OffscreenCanvas === 'undefined') return false;
+  const scale = Math.min(1, TEXTURE_SAMPLE_SIZE_PX / Math.max(width, height));
+  const w = Math.max(1, Math.round(width * scale));
+  const h = Math.max(1, Math.round(height * scale));
+  sampleContext ??= new OffscreenCanvas(TEXTURE_SAMPLE_SIZE_PX, TEXTURE_SAMPLE_SIZE_PX).getContext('2d', {
+    willReadFrequently: true,
+  });
+  if (!sampleContext) return false;
+  let pixels: Uint8ClampedArray;
+  try {
+    sampleContext.clearRect(0, 0, TEXTURE_SAMPLE_SIZE_PX, TEXTURE_SAMPLE_SIZE_PX);
+    sampleContext.drawImage(image, 0, 0, w, h);
+    pixels = sampleContext.getImageData(0, 0, w, h).data;
+  } catch {
+    return false; // not drawable (a compressed or data texture), or cross-origin
+  }
+  const decode = texture.colorSpace === SRGBColorSpace ? srgbToLinear : (code: number) => code / 255;
+  let r = 0;
+  let g = 0;
+  let b = 0;
+  for (let i = 0; i < pixels.length; i += 4) {
+    r += decode(pixels[i]!);
+    g += decode(pixels[i + 1]!);
+    b += decode(pixels[i + 2]!);
+  }
+  const n = pixels.length / 4;
+  target[0] = r / n;
+  target[1] = g / n;
+  target[2] = b / n;
+  return true;
 }
 
 const a = new Vector3();
@@ -59,13 +121,22 @@ export function meanDiffuseAlbedo(root: Object3D, target: Vec3): Vec3 | null {
   let g = 0;
   let bl = 0;
   let total = 0;
+  const means = new Map<Texture, Vec3 | null>(); // each texture read once
   const add = (material: Material | undefined, area: number): void => {
     const coloured = material as ColouredMaterial | undefined;
     if (!coloured?.color || !(area > 0)) return;
     const diffuse = 1 - Math.min(1, Math.max(0, coloured.metalness ?? 0));
-    r += area * diffuse * coloured.color.r;
-    g += area * diffuse * coloured.color.g;
-    bl += area * diffuse * coloured.color.b;
+    let texel: Vec3 | null = null;
+    if (coloured.map) {
+      if (!means.has(coloured.map)) {
+        const mean: Vec3 = [1, 1, 1];
+        means.set(coloured.map, textureMean(coloured.map, mean) ? mean : null);
+      }
+      texel = means.get(coloured.map)!;
+    }
+    r += area * diffuse * coloured.color.r * (texel ? texel[0] : 1);
+    g += area * diffuse * coloured.color.g * (texel ? texel[1] : 1);
+    bl += area * diffuse * coloured.color.b * (texel ? texel[2] : 1);
     total += area;
   };
   root.traverseVisible((object) => {

@@ -5,10 +5,12 @@
  *
  * Expected values from outside lumbra: for the app's sphere, its material's sRGB colour #d8d8d0
  * decoded by the sRGB transfer function (IEC 61966-2-1); for a picked .glb made here by hand
- * (glTF 2.0: three primitives of known areas, each with its own material), the factors read back
- * from the file's own JSON — baseColorFactor is linear and metallicFactor defaults to 1 in glTF
- * 2.0 §5.22 — weighted by the triangles' areas computed here from the file's positions.
+ * (glTF 2.0: four primitives of known areas, each with its own material, one textured), the
+ * factors read back from the file's own JSON — baseColorFactor is linear and metallicFactor
+ * defaults to 1 in glTF 2.0 §5.22 — times the embedded texture's mean texel (decoded here by
+ * pngjs, sRGB to linear), weighted by the triangles' areas computed here from the file's positions.
  */
+import { PNG } from 'pngjs';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import { APP_VIEWPORT, appPath, waitForApi } from '../appHarness.js';
@@ -18,7 +20,20 @@ type Rgb = [number, number, number];
 interface Primitive {
   positions: Float32Array;
   indices?: Uint16Array;
+  /** A base colour texture (PNG bytes, embedded) with these texture coordinates. */
+  texture?: { png: Uint8Array; uv: Float32Array };
   material: { baseColorFactor: [number, number, number, number]; metallicFactor?: number };
+}
+
+/** A 2 × 2 PNG of two colours in a checkerboard (no resampling: the texels' mean is exact). */
+function checkerPng(): Uint8Array {
+  const png = new PNG({ width: 2, height: 2 });
+  const colours = [
+    [230, 60, 20, 255],
+    [40, 120, 200, 255],
+  ];
+  for (let i = 0; i < 4; i++) png.data.set(colours[(i + (i >> 1)) % 2]!, 4 * i);
+  return new Uint8Array(PNG.sync.write(png));
 }
 
 // A triangle (area ½), an indexed 2 × 1 quad (area 2), a triangle (area 1) whose material leaves
@@ -37,6 +52,12 @@ const PRIMITIVES: Primitive[] = [
     positions: new Float32Array([0, 0, 2, 2, 0, 2, 0, 0, 3]),
     material: { baseColorFactor: [0.9, 0.9, 0.2, 1] },
   },
+  {
+    // A textured triangle (area 1.5): its colour is the factor × the texels' linear mean.
+    positions: new Float32Array([0, 1, 0, 3, 1, 0, 0, 1, 1]),
+    texture: { png: checkerPng(), uv: new Float32Array([0, 0, 1, 0, 0, 1]) },
+    material: { baseColorFactor: [0.5, 1, 0.8, 1], metallicFactor: 0 },
+  },
 ];
 
 function padded(bytes: Uint8Array, fill: number): Uint8Array {
@@ -51,10 +72,19 @@ function glb(primitives: Primitive[]): Buffer {
   const bufferViews: object[] = [];
   const accessors: object[] = [];
   let offset = 0;
+  const images: object[] = [];
+  const materials: { pbrMetallicRoughness: Record<string, unknown> }[] = primitives.map((p) => ({
+    pbrMetallicRoughness: { ...p.material },
+  }));
   const view = (bytes: Uint8Array, target: number): number => {
     const aligned = padded(bytes, 0);
     chunks.push(aligned);
-    bufferViews.push({ buffer: 0, byteOffset: offset, byteLength: bytes.length, target });
+    bufferViews.push({
+      buffer: 0,
+      byteOffset: offset,
+      byteLength: bytes.length,
+      ...(target ? { target } : {}),
+    });
     offset += aligned.length;
     return bufferViews.length - 1;
   };
@@ -73,6 +103,17 @@ function glb(primitives: Primitive[]): Buffer {
       attributes: { POSITION: accessors.length - 1 },
       material: m,
     };
+    if (p.texture) {
+      accessors.push({
+        bufferView: view(new Uint8Array(p.texture.uv.buffer), 34962),
+        componentType: 5126,
+        count: p.texture.uv.length / 2,
+        type: 'VEC2',
+      });
+      (primitive.attributes as Record<string, number>).TEXCOORD_0 = accessors.length - 1;
+      images.push({ bufferView: view(p.texture.png, 0), mimeType: 'image/png' });
+      materials[m]!.pbrMetallicRoughness.baseColorTexture = { index: images.length - 1 };
+    }
     if (p.indices) {
       accessors.push({
         bufferView: view(new Uint8Array(p.indices.buffer), 34963),
@@ -96,7 +137,8 @@ function glb(primitives: Primitive[]): Buffer {
     scenes: [{ nodes: [0] }],
     nodes: [{ mesh: 0 }],
     meshes: [{ primitives: meshPrimitives }],
-    materials: primitives.map((p) => ({ pbrMetallicRoughness: p.material })),
+    materials,
+    ...(images.length > 0 ? { images, textures: images.map((_, i) => ({ source: i })) } : {}),
     accessors,
     bufferViews,
     buffers: [{ byteLength: bin.length }],
@@ -121,9 +163,17 @@ function expectedAlbedo(file: Buffer): Rgb {
   const jsonLength = file.readUInt32LE(12);
   const json = JSON.parse(file.subarray(20, 20 + jsonLength).toString('utf8')) as {
     meshes: { primitives: { attributes: { POSITION: number }; indices?: number; material: number }[] }[];
-    materials: { pbrMetallicRoughness: { baseColorFactor?: number[]; metallicFactor?: number } }[];
+    materials: {
+      pbrMetallicRoughness: {
+        baseColorFactor?: number[];
+        metallicFactor?: number;
+        baseColorTexture?: { index: number };
+      };
+    }[];
+    textures?: { source: number }[];
+    images?: { bufferView: number }[];
     accessors: { bufferView: number; count: number }[];
-    bufferViews: { byteOffset: number }[];
+    bufferViews: { byteOffset: number; byteLength: number }[];
   };
   const binStart = 28 + jsonLength;
   const floats = (accessor: number): Float32Array => {
@@ -157,7 +207,20 @@ function expectedAlbedo(file: Buffer): Rgb {
         );
     }
     const pbr = json.materials[p.material]!.pbrMetallicRoughness;
-    const colour = pbr.baseColorFactor ?? [1, 1, 1, 1];
+    const colour = [...(pbr.baseColorFactor ?? [1, 1, 1, 1])];
+    if (pbr.baseColorTexture) {
+      // The image's texels, decoded here from the file's own bytes, sRGB (glTF 2.0 §3.9.2) to linear.
+      const image = json.images![json.textures![pbr.baseColorTexture.index]!.source]!;
+      const bufferView = json.bufferViews[image.bufferView]!;
+      const start = binStart + bufferView.byteOffset;
+      const png = PNG.sync.read(file.subarray(start, start + bufferView.byteLength));
+      const texels = png.width * png.height;
+      for (let c = 0; c < 3; c++) {
+        let sum = 0;
+        for (let t = 0; t < texels; t++) sum += srgbToLinear(png.data[4 * t + c]!);
+        colour[c] = colour[c]! * (sum / texels);
+      }
+    }
     const diffuse = 1 - (pbr.metallicFactor ?? 1);
     for (let c = 0; c < 3; c++) sum[c] = sum[c]! + area * diffuse * colour[c]!;
     total += area;
@@ -209,8 +272,10 @@ describe("the catcher's casterAlbedo follows the placed object", () => {
     expect(await page.evaluate(() => window.lumbra!.message())).toBe('');
     const got = await page.evaluate(() => window.lumbra!.casterAlbedo());
     const expected = expectedAlbedo(file);
-    // (0.8·½ + 0.1·½·2 + 0) / 3.5 etc.: the hand sum, to show the weighting is the one meant.
-    expect(expected[0]).toBeCloseTo((0.8 * 0.5 + 0.05 * 2) / 3.5, 9);
+    // Red by hand: (0.8·½ + 0.1·½·2 + 0 + 0.5·(lin(230) + lin(40))/2·1.5) / 5, to show the
+    // weighting is the one meant.
+    const texelRed = (srgbToLinear(230) + srgbToLinear(40)) / 2;
+    expect(expected[0]).toBeCloseTo((0.8 * 0.5 + 0.05 * 2 + 0.5 * texelRed * 1.5) / 5, 9);
     expect(got).not.toBeNull();
     for (let c = 0; c < 3; c++) expect(got![c]).toBeCloseTo(expected[c]!, 6);
     expect(errors).toEqual([]);

@@ -60,6 +60,9 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   private casterBounce = false;
 
   constructor(rig: DaylightRig, background: VideoBackground, options: ShadowCatcherOptions = {}) {
+    // Checked before anything is made, so that a bad option leaks nothing.
+    const casterAlbedo = new Color(0, 0, 0);
+    if (options.casterAlbedo !== undefined) setAlbedoRgb(casterAlbedo, options.casterAlbedo);
     let geometry = options.geometry;
     const mapSize = options.skyVisibilityMapSizePx ?? (geometry ? 0 : DEFAULT_SKY_VISIBILITY_MAP_SIZE_PX);
     if (!(Number.isInteger(mapSize) && mapSize >= 0 && mapSize <= 4096))
@@ -74,7 +77,7 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     own.lumbraSkyVisibilityBefore!.value = options.skyVisibilityBefore ?? 1;
     // Always present (unused by a program without LUMBRA_CASTER_BOUNCE), so that the term can be
     // switched on after construction by a define alone.
-    own.lumbraCasterAlbedo = { value: new Color(0, 0, 0) };
+    own.lumbraCasterAlbedo = { value: casterAlbedo };
     own.lumbraCasterSphere = { value: new Vector4(0, 0, 0, 0) };
     const material = new ShaderMaterial({
       name: SHADOW_CATCHER_SHADER.name,

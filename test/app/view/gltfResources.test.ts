@@ -86,7 +86,9 @@ function redPng(): Uint8Array {
 describe('a picked glTF', () => {
   let harness: BrowserHarness;
   beforeAll(async () => {
-    harness = await startBrowserHarness();
+    // As in objectAlbedo.test.ts: the loader is imported only when a file is picked, so it is
+    // pre-bundled, lest Vite discover it mid-test and reload the page (where no dist/ exists).
+    harness = await startBrowserHarness({ extraDependencies: ['three/addons/loaders/GLTFLoader.js'] });
   }, 180_000);
   afterAll(async () => {
     await harness?.close();

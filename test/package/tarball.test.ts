@@ -300,6 +300,57 @@ describe('Vite pages built from the installed package', () => {
     expect(filterOnly.bytes).toBeLessThan(10_000);
   });
 
+  it("a page's WorkerPatchSampler (lumbra/gpu) starts its worker from the installed package", async () => {
+    // The worker module is found by `new URL('./samplerWorker.js', import.meta.url)` inside the
+    // package: Vite must emit it as its own chunk, and the worker must get its WebGL2 context.
+    const root = page(
+      'worker-sampler',
+      [
+        "import { WorkerPatchSampler } from 'lumbra/gpu';",
+        'const sampler = new WorkerPatchSampler();',
+        'sampler.ready.then(',
+        '  () => { window.result = { status: sampler.status, renderer: sampler.renderer }; },',
+        '  (e) => { window.result = { status: sampler.status, problem: String(e) }; },',
+        ');',
+        '',
+      ].join('\n'),
+    );
+    await viteBuild(root);
+    const chunks = filesUnder(join(root, 'dist')).filter((f) => f.endsWith('.js'));
+    expect(chunks.length, 'the page and its worker, two scripts').toBeGreaterThanOrEqual(2);
+    const server = await preview({
+      root,
+      configFile: false,
+      logLevel: 'error',
+      preview: { host: '127.0.0.1', port: 0 },
+    });
+    const browser = await chromium.launch({ executablePath: CHROMIUM_PATH, args: [...CHROMIUM_ARGS] });
+    const messages: string[] = [];
+    try {
+      const tab = await browser.newPage();
+      tab.on('pageerror', (e) => messages.push(`error: ${e.message}`));
+      tab.on('response', (r) => {
+        if (r.status() >= 400 && !r.url().endsWith('/favicon.ico'))
+          messages.push(`${r.status()}: ${r.url()}`);
+      });
+      await tab.goto(server.resolvedUrls!.local[0]!);
+      await tab.waitForFunction(() => (window as { result?: unknown }).result !== undefined, undefined, {
+        timeout: 60_000,
+      });
+      const result = (await tab.evaluate(() => (window as { result?: unknown }).result)) as {
+        status: string;
+        renderer?: string;
+        problem?: string;
+      };
+      console.log(`WorkerPatchSampler from the installed package: ${JSON.stringify(result)}`);
+      expect(result.status, result.problem).toBe('ready');
+    } finally {
+      await browser.close();
+      await new Promise<void>((resolve) => server.httpServer.close(() => resolve()));
+    }
+    expect(messages).toEqual([]);
+  });
+
   it('builds examples/three-minimal and renders it in Chromium: the frame, a sunlit sphere, an Eq. 15 shadow', async () => {
     const root = join(esm(), 'three-minimal');
     expect(await esmTypes).toBeNull(); // main.ts type-checks against the installed package

@@ -48,7 +48,7 @@ import { createSampleResult, readPatchResult, setVisibility, type SampleResult }
 import { READBACK_SLOTS, SamplerGpu, type FramePassInput } from './samplerGpu.js';
 import type { SamplerFrame } from './samplerFrame.js';
 import {
-  preparePatch,
+  preparePatches,
   type ImageSamplerPatch,
   type PreparedPatch,
   type SamplerPatch,
@@ -252,15 +252,7 @@ export class PatchSampler extends TypedEventEmitter<SamplerEventMap> {
    */
   setPatches(patches: readonly SamplerPatch[]): void {
     this.checkLive();
-    if (patches.length > MAX_PATCHES)
-      throw new RangeError(`at most ${MAX_PATCHES} patches, got ${patches.length}`);
-    const ids = new Set<string>();
-    const prepared = patches.map((patch, i) => {
-      const p = preparePatch(patch, i, this.options.minPixelCount, this.options.discVertexCount);
-      if (ids.has(p.source.id)) throw new RangeError(`patch id "${p.source.id}" is used twice`);
-      ids.add(p.source.id);
-      return p;
-    });
+    const prepared = preparePatches(patches, this.options.minPixelCount, this.options.discVertexCount);
     this.prepared = prepared;
     // Results of the old patches are no longer meaningful.
     this.records = Array.from({ length: FRAME_RECORDS }, () => ({

@@ -12,6 +12,7 @@ import type { ProjectionStatus } from '../recording/projection.js';
 import { DEFAULT_DISC_VERTEX_COUNT, patchPolygonWorld, shapeNormalWorld } from '../recording/projection.js';
 import { defaultSkyVisibility } from '../recording/patchSamples.js';
 import { PatchFootprint } from '../geometry/patchFootprint.js';
+import { MAX_PATCHES } from './gpuLayout.js';
 
 export interface SamplerPatchBase {
   /** Unique among the sampler's patches. */
@@ -98,6 +99,26 @@ function preparedNormal(patch: SamplerPatch, own: Vec3 | null): Vec3 {
   // A shape's winding decides its normal's sign; ground faces the sky.
   if (given === null && n[1] < 0) return [0 - n[0], 0 - n[1], 0 - n[2]];
   return [n[0], n[1], n[2]];
+}
+
+/**
+ * Validates and prepares a whole patch set (≤ MAX_PATCHES, ids unique), for PatchSampler and
+ * WorkerPatchSampler alike. Allocates: call when the patches change, not per frame.
+ */
+export function preparePatches(
+  patches: readonly SamplerPatch[],
+  minPixelCount: number,
+  discVertexCount = DEFAULT_DISC_VERTEX_COUNT,
+): PreparedPatch[] {
+  if (patches.length > MAX_PATCHES)
+    throw new RangeError(`at most ${MAX_PATCHES} patches, got ${patches.length}`);
+  const ids = new Set<string>();
+  return patches.map((patch, i) => {
+    const p = preparePatch(patch, i, minPixelCount, discVertexCount);
+    if (ids.has(p.source.id)) throw new RangeError(`patch id "${p.source.id}" is used twice`);
+    ids.add(p.source.id);
+    return p;
+  });
 }
 
 /** Validates and prepares one patch (allocates: call when the patches change, not per frame). */

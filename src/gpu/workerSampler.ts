@@ -26,9 +26,8 @@ import type { PatchSamplerOptions } from './patchSampler.js';
 import { DEFAULT_PATCH_SAMPLER_OPTIONS } from './patchSampler.js';
 import type { SampleResult } from './sampleResult.js';
 import type { SamplerFrame } from './samplerFrame.js';
-import { preparePatch, type PreparedPatch, type SamplerPatch } from './samplerPatch.js';
+import { preparePatches, type PreparedPatch, type SamplerPatch } from './samplerPatch.js';
 import type { SamplerWorkerReply, SamplerWorkerRequest, WorkerFrameImage } from './samplerWorkerMessages.js';
-import { MAX_PATCHES } from './gpuLayout.js';
 import { TypedEventEmitter, type TypedEvent } from './typedEvents.js';
 import type { SamplerEventMap } from './patchSampler.js';
 
@@ -143,16 +142,7 @@ export class WorkerPatchSampler extends TypedEventEmitter<SamplerEventMap> {
   /** As PatchSampler.setPatches; results in flight for the old patches are dropped. */
   setPatches(patches: readonly SamplerPatch[]): void {
     this.checkLive();
-    if (patches.length > MAX_PATCHES)
-      throw new RangeError(`at most ${MAX_PATCHES} patches, got ${patches.length}`);
-    const ids = new Set<string>();
-    const prepared = patches.map((patch, i) => {
-      const p = preparePatch(patch, i, this.options.minPixelCount, this.options.discVertexCount);
-      if (ids.has(p.source.id)) throw new RangeError(`patch id "${p.source.id}" is used twice`);
-      ids.add(p.source.id);
-      return p;
-    });
-    this.prepared = prepared;
+    this.prepared = preparePatches(patches, this.options.minPixelCount, this.options.discVertexCount);
     this.generation++;
     this.queue.length = 0;
     this.post({ type: 'patches', generation: this.generation, patches });

@@ -18,6 +18,7 @@ import { logLuminance, type RegionGraph } from './regionGraph.js';
 import { erodeClasses } from './regionMasks.js';
 import { scratchU8 } from './scratchBuffers.js';
 import { consensusModes, type Consensus, type ShadowEdge } from './shadowEdges.js';
+import { labelEnergy } from './labelEnergy.js';
 import { shadowLabels } from './shadowLabels.js';
 import { blockMoves } from './labelBlocks.js';
 import { logImages, type LogImages } from './logImages.js';
@@ -222,7 +223,8 @@ function memberProposals(
     (e) => Math.hypot(e.step[0] - d[0], e.step[1] - d[1], e.step[2] - d[2]) <= SUPPORT_RADIUS_LOG,
   );
   const truncation = Math.min(0.5, Math.max(0.15, 0.5 * Math.hypot(...d)));
-  const labels = shadowLabels(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation);
+  const energy = labelEnergy(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation);
+  const labels = shadowLabels(energy, supported);
   // The image's shadow mask takes the lower minimum of the labelling's energy that block moves
   // find (labelBlocks.ts: lit blocks that are the unlabelled rest of a shadow); the pairs keep
   // ICM's labels, grown region by region from the supported steps. Measured both ways on the 19
@@ -230,14 +232,7 @@ function memberProposals(
   // 3.80, but moved by up to 4.7 under a 1-px shift and 2.5 under ±1 code of noise (a whole block
   // joins a shadow or not), against under 2 from ICM's; the gain did not survive the
   // perturbations (their means 3.77–3.92 against 3.70–3.90), so the pairs stay as they were.
-  const maskLabels = blockMoves(
-    seg.graph,
-    Uint8Array.from(labels),
-    d,
-    supported,
-    Math.log(clipThresholdLinear),
-    truncation,
-  );
+  const maskLabels = blockMoves(energy, Uint8Array.from(labels));
   // Per pixel: 2 shadow, 1 lit, 0 no measurement; the erosion of each class keeps pixels away
   // from the shadow's outline (penumbra), from invalid pixels and from the image's edge.
   const classOf = scratchU8('member.classOf', n); // scratch: read only here (scratchBuffers.ts)

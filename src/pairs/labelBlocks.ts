@@ -28,77 +28,29 @@
  * - Swendsen, R. H. & Wang, J.-S. (1987). Nonuniversal critical dynamics in Monte Carlo
  *   simulations. Phys. Rev. Lett. 58(2).
  */
-import type { RegionGraph } from './regionGraph.js';
-import type { ShadowEdge } from './shadowEdges.js';
+import { icmSweeps, type LabelEnergy } from './labelEnergy.js';
 
 /** Rounds of block moves (each followed by ICM) at most; each round flips one block. */
 const MAX_ROUNDS = 64;
 
-export function blockMoves(
-  graph: RegionGraph,
-  labels: Uint8Array,
-  consensusStep: readonly [number, number, number],
-  supportedEdges: readonly ShadowEdge[],
-  maxLogLinear: number,
-  truncationLog: number,
-  maxSweeps = 60,
-): Uint8Array {
+/** Lowers `energy` (labelEnergy.ts) from ICM's `labels` (changed in place and returned) by block moves. */
+export function blockMoves(energy: LabelEnergy, labels: Uint8Array, maxSweeps = 60): Uint8Array {
+  const { graph, canBeShadow, cost, through, truncation2: t2 } = energy;
   const { count, meanLog: m, edgeA, edgeB, edgeLength, edgesOf, size } = graph;
-  const d = consensusStep;
-  const t2 = truncationLog * truncationLog;
-  const canBeShadow = new Uint8Array(count);
-  for (let i = 0; i < count; i++) {
-    let ok = size[i]! > 0;
-    for (let c = 0; c < 3 && ok; c++) if (m[i * 3 + c]! + d[c]! > maxLogLinear) ok = false;
-    canBeShadow[i] = ok ? 1 : 0;
-  }
   // Every boundary of the energy: the graph's, and the supported pairs that meet through a
-  // penumbra strip (as shadowLabels.ts joins them).
+  // penumbra strip.
   const nbr: { j: number; w: number }[][] = Array.from({ length: count }, () => []);
   for (let i = 0; i < count; i++) {
     for (const e of edgesOf[i]!) {
       const j = edgeA[e] === i ? edgeB[e]! : edgeA[e]!;
       nbr[i]!.push({ j, w: edgeLength[e]! });
     }
+    for (const t of through[i]!) nbr[i]!.push({ j: t.b, w: t.w });
   }
-  for (const e of supportedEdges) {
-    if (!(e.throughOutline > 0)) continue;
-    nbr[e.dark]!.push({ j: e.bright, w: e.throughOutline });
-    nbr[e.bright]!.push({ j: e.dark, w: e.throughOutline });
-  }
-  const cost = (a: number, xa: number, b: number, xb: number) => {
-    let s = 0;
-    for (let c = 0; c < 3; c++) {
-      const diff = m[a * 3 + c]! + xa * d[c]! - (m[b * 3 + c]! + xb * d[c]!);
-      s += diff * diff;
-    }
-    return Math.min(s, t2);
-  };
   const rawDistance2 = (a: number, b: number) => {
     let s = 0;
     for (let c = 0; c < 3; c++) s += (m[a * 3 + c]! - m[b * 3 + c]!) ** 2;
     return s;
-  };
-  const order = Array.from(size.keys()).sort((p, q) => size[p]! - size[q]!);
-  const icm = () => {
-    for (let sweep = 0; sweep < maxSweeps; sweep++) {
-      let changed = 0;
-      for (const i of order) {
-        if (!canBeShadow[i]) continue;
-        let e0 = 0;
-        let e1 = 0;
-        for (const { j, w } of nbr[i]!) {
-          e0 += w * cost(i, 0, j, labels[j]!);
-          e1 += w * cost(i, 1, j, labels[j]!);
-        }
-        const next = e1 < e0 ? 1 : e0 < e1 ? 0 : labels[i]!;
-        if (next !== labels[i]) {
-          labels[i] = next;
-          changed++;
-        }
-      }
-      if (changed === 0) break;
-    }
   };
   const block = new Int32Array(count);
   for (let round = 0; round < MAX_ROUNDS; round++) {
@@ -135,7 +87,7 @@ export function blockMoves(
     }
     if (!bestMembers) break;
     for (const i of bestMembers) labels[i] = 1 - labels[i]!;
-    icm();
+    icmSweeps(energy, labels, maxSweeps);
   }
   return labels;
 }

@@ -15,6 +15,7 @@
 import { describe, expect, it } from 'vitest';
 import { blockMoves } from '../../src/pairs/labelBlocks.js';
 import type { RegionGraph } from '../../src/pairs/regionGraph.js';
+import { labelEnergy } from '../../src/pairs/labelEnergy.js';
 import type { ShadowEdge } from '../../src/pairs/shadowEdges.js';
 import { shadowLabels } from '../../src/pairs/shadowLabels.js';
 
@@ -59,9 +60,10 @@ describe('block moves of the shadow labelling', () => {
         [0, 4, 30],
       ],
     );
-    const icm = shadowLabels(g, d, supported, MAX_LOG, T);
+    const energy = labelEnergy(g, d, supported, MAX_LOG, T);
+    const icm = shadowLabels(energy, supported);
     expect(Array.from(icm)).toEqual([0, 1, 0, 0, 0]);
-    const labels = blockMoves(g, icm, d, supported, MAX_LOG, T);
+    const labels = blockMoves(energy, icm);
     expect(Array.from(labels)).toEqual([0, 1, 1, 1, 0]);
   });
 
@@ -78,7 +80,7 @@ describe('block moves of the shadow labelling', () => {
     // Relit by 1/β (μ + d) regions 2 and 3 reach +0.03 and +0.01 in one channel: a clip level
     // of −0.005 bars them, so the block {2, 3} that would lower E by 10·T² cannot become shadow.
     const clip = -0.005;
-    const labels = blockMoves(g, Uint8Array.from([0, 1, 0, 0]), d, supported, clip, T);
+    const labels = blockMoves(labelEnergy(g, d, supported, clip, T), Uint8Array.from([0, 1, 0, 0]));
     expect(labels[3]).toBe(0);
   });
 });

@@ -19,19 +19,9 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { RecordingManifest } from '../../../src/index.js';
 import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import { APP_VIEWPORT, appPath, SAMPLE_DIR, sampleManifest, waitForApi } from '../appHarness.js';
-import { plainProposalsOnWall, rectanglesSee, WALL_POLYGON } from './lowWall.js';
+import { expectOfferOffTheWall, plainProposalsOnWall, WALL_POLYGON, type AutoOffer } from './lowWall.js';
 
 const FRAMES = 3;
-
-interface AutoApi {
-  state: string;
-  reason: string;
-  proposals: {
-    id: string;
-    shadowRectPx: { x: number; y: number; w: number; h: number };
-    litRectPx: { x: number; y: number; w: number; h: number };
-  }[];
-}
 
 describe('Auto in playback of a recording with planes', () => {
   let harness: BrowserHarness;
@@ -91,19 +81,9 @@ describe('Auto in playback of a recording with planes', () => {
       120_000,
     );
     const offered = await page.evaluate(
-      () => JSON.parse(JSON.stringify((window.lumbra as unknown as { auto: AutoApi }).auto)) as AutoApi,
+      () => JSON.parse(JSON.stringify((window.lumbra as unknown as { auto: AutoOffer }).auto)) as AutoOffer,
     );
-    console.log(`Auto playback planes: ${offered.reason}`);
-    expect(offered.state, offered.reason).toBe('offered');
-    for (const p of offered.proposals)
-      for (const r of [p.shadowRectPx, p.litRectPx]) expect(r.w * r.h, p.id).toBeGreaterThan(0);
-    const seen = rectanglesSee(offered.proposals.flatMap((p) => [p.shadowRectPx, p.litRectPx]));
-    console.log(
-      `Auto playback planes: the measured rectangles' pixels see the ground ${seen.ground}, the wall ${seen.wall}, the sky ${seen.sky}`,
-    );
-    expect(seen.wall).toBe(0);
-    expect(seen.sky).toBe(0);
-    expect(seen.ground).toBeGreaterThan(0);
+    expectOfferOffTheWall(offered, 'Auto playback planes');
     await page.locator('#auto-accept').click();
     await waitForApi(page, "api.auto.state === 'on'");
     expect(errors).toEqual([]);

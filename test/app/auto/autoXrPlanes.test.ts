@@ -23,7 +23,14 @@ import { describe, expect, it } from 'vitest';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
 import { appPath, sampleManifest, waitForApi } from '../appHarness.js';
 import { endSessionAndExpectFreed, openEmulatedApp, useXrEmulation } from '../xr/xrHarness.js';
-import { EYE, plainProposalsOnWall, rectanglesSee, WALL, wallHit } from './lowWall.js';
+import {
+  expectOfferOffTheWall,
+  EYE,
+  plainProposalsOnWall,
+  WALL,
+  wallHit,
+  type AutoOffer,
+} from './lowWall.js';
 
 const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
 const manifest = sampleManifest();
@@ -75,29 +82,8 @@ describe('Auto in AR with detected planes (emulated)', () => {
       "api.auto.state === 'offered' || (api.auto.state === 'idle' && api.auto.proposalCount > 0)",
       120_000,
     );
-    const offered = await page.evaluate(
-      () =>
-        JSON.parse(JSON.stringify(window.lumbra!.auto)) as {
-          state: string;
-          reason: string;
-          proposals: {
-            id: string;
-            shadowRectPx: { x: number; y: number; w: number; h: number };
-            litRectPx: { x: number; y: number; w: number; h: number };
-          }[];
-        },
-    );
-    console.log(`Auto AR planes: ${offered.reason}`);
-    expect(offered.state, offered.reason).toBe('offered');
-    for (const p of offered.proposals)
-      for (const r of [p.shadowRectPx, p.litRectPx]) expect(r.w * r.h, p.id).toBeGreaterThan(0);
-    const seen = rectanglesSee(offered.proposals.flatMap((p) => [p.shadowRectPx, p.litRectPx]));
-    console.log(
-      `Auto AR planes: the measured rectangles' pixels see the ground ${seen.ground}, the wall ${seen.wall}, the sky ${seen.sky}`,
-    );
-    expect(seen.wall).toBe(0);
-    expect(seen.sky).toBe(0);
-    expect(seen.ground).toBeGreaterThan(0);
+    const offered = await page.evaluate(() => JSON.parse(JSON.stringify(window.lumbra!.auto)) as AutoOffer);
+    expectOfferOffTheWall(offered, 'Auto AR planes');
 
     await page.evaluate(() => document.getElementById('auto-accept')!.click());
     await waitForApi(

@@ -16,6 +16,7 @@ import {
   regionFullResolutionIndices,
   type Vec3,
 } from '../../../src/index.js';
+import { expect } from 'vitest';
 import { readFrameImage, readRecording } from '../../../src/node/recordingFiles.js';
 import { SAMPLE_DIR, sampleManifest } from '../appHarness.js';
 
@@ -64,6 +65,35 @@ export function rectanglesSee(
     for (let v = Math.floor(r.y); v < Math.ceil(r.y + r.h); v++)
       for (let u = Math.floor(r.x); u < Math.ceil(r.x + r.w); u++) seen[pixelSees(u, v)]++;
   return seen;
+}
+
+/** What the page's `window.lumbra.auto` offers, as much of it as the wall checks read. */
+export interface AutoOffer {
+  state: string;
+  reason: string;
+  proposals: {
+    id: string;
+    shadowRectPx: { x: number; y: number; w: number; h: number };
+    litRectPx: { x: number; y: number; w: number; h: number };
+  }[];
+}
+
+/**
+ * The checks both tests make of an offer on the first frame: offered, every measured rectangle
+ * non-empty, and none of their pixels on the wall or the sky (some on the ground).
+ */
+export function expectOfferOffTheWall(offered: AutoOffer, label: string): void {
+  console.log(`${label}: ${offered.reason}`);
+  expect(offered.state, offered.reason).toBe('offered');
+  for (const p of offered.proposals)
+    for (const r of [p.shadowRectPx, p.litRectPx]) expect(r.w * r.h, p.id).toBeGreaterThan(0);
+  const seen = rectanglesSee(offered.proposals.flatMap((p) => [p.shadowRectPx, p.litRectPx]));
+  console.log(
+    `${label}: the measured rectangles' pixels see the ground ${seen.ground}, the wall ${seen.wall}, the sky ${seen.sky}`,
+  );
+  expect(seen.wall).toBe(0);
+  expect(seen.sky).toBe(0);
+  expect(seen.ground).toBeGreaterThan(0);
 }
 
 /** Without planes, how many of the core's proposed pixels on the first frame see the wall. */

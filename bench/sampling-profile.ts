@@ -10,11 +10,9 @@
  *
  * `--baseline REF`: the GL calls of git revision REF's sampler are counted beside this tree's.
  */
-import { readFileSync } from 'node:fs';
 import type { Page } from 'playwright-core';
 import { startBrowserHarness } from '../test/browser/harness.js';
-import type { RecordingManifest } from '../src/recording/manifest.js';
-import type { SamplingBenchArgs } from './sampling/samplingPage.js';
+import { fixtureSamplingArgs } from './sampling/fixtureArgs.js';
 import { exportBaseline } from './sampling/baselineTree.js';
 
 const arg = (name: string, fallback: string): string => {
@@ -101,30 +99,10 @@ function summarise(profile: Profile, callbacks: number): void {
   console.log(top(inclusive, 25));
 }
 
-const manifest = JSON.parse(
-  readFileSync(new URL('../test/fixtures/recordings/tiny/recording.json', import.meta.url), 'utf8'),
-) as RecordingManifest;
-const camera = manifest.frames[0]!.camera;
 const harness = await startBrowserHarness();
 try {
   const page = await harness.openPage('/bench/sampling/samplingPage.html');
-  const scale = WIDTH / camera.intrinsics.width;
-  const args: SamplingBenchArgs = {
-    width: WIDTH,
-    height: HEIGHT,
-    camera: {
-      world_from_camera: camera.world_from_camera,
-      intrinsics: {
-        fx: camera.intrinsics.fx * scale,
-        fy: camera.intrinsics.fy * scale,
-        cx: WIDTH / 2,
-        cy: HEIGHT / 2,
-        width: WIDTH,
-        height: HEIGHT,
-      },
-    },
-    patches: manifest.patches,
-  };
+  const args = fixtureSamplingArgs(WIDTH, HEIGHT);
   await call(page, 'prepare', args);
   if (BASELINE !== null) {
     await call(page, 'loadBaseline', BASELINE.url);

@@ -34,13 +34,13 @@
  * Writes bench/results/sampling.json (or --out), with the load average at the start and the end. Goals (issue 15): ≤ 0.3 ms per frame for the XR and video
  * sources and ≥ 30× below naive; no paced callback above 1 ms (p99); no Chromium warning.
  */
-import { readFileSync, writeFileSync } from 'node:fs';
+import { writeFileSync } from 'node:fs';
 import { loadavg } from 'node:os';
 import type { Page } from 'playwright-core';
 import { machineDescription, median } from './benchTools.js';
 import { startBrowserHarness, CHROMIUM_ARGS, type BrowserHarness } from '../test/browser/harness.js';
-import type { RecordingManifest } from '../src/recording/manifest.js';
-import type { PhaseResult, SamplingBenchArgs } from './sampling/samplingPage.js';
+import { fixtureSamplingArgs } from './sampling/fixtureArgs.js';
+import type { PhaseResult } from './sampling/samplingPage.js';
 import { SOURCE_KINDS, type SourceKind } from './sampling/samplingKinds.js';
 import type { Implementation } from './sampling/samplingPage.js';
 import { exportBaseline } from './sampling/baselineTree.js';
@@ -74,11 +74,6 @@ const BASELINE_FIRST = process.argv.includes('--baseline-first');
 const baselineKindsArg = process.argv.indexOf('--baseline-kinds');
 const BASELINE_KINDS: readonly string[] =
   baselineKindsArg > 0 ? process.argv[baselineKindsArg + 1]!.split(',') : ['xr-texture'];
-
-const manifest = JSON.parse(
-  readFileSync(new URL('../test/fixtures/recordings/tiny/recording.json', import.meta.url), 'utf8'),
-) as RecordingManifest;
-const fixtureCamera = manifest.frames[0]!.camera;
 
 interface TraceEvent {
   name: string;
@@ -197,23 +192,7 @@ try {
   await page.reload();
   await page.waitForFunction(() => (window as unknown as { __pageReady?: boolean }).__pageReady === true);
   const version = harness.browser.version();
-  const scale = WIDTH / fixtureCamera.intrinsics.width;
-  const args: SamplingBenchArgs = {
-    width: WIDTH,
-    height: HEIGHT,
-    camera: {
-      world_from_camera: fixtureCamera.world_from_camera,
-      intrinsics: {
-        fx: fixtureCamera.intrinsics.fx * scale,
-        fy: fixtureCamera.intrinsics.fy * scale,
-        cx: WIDTH / 2,
-        cy: HEIGHT / 2,
-        width: WIDTH,
-        height: HEIGHT,
-      },
-    },
-    patches: manifest.patches,
-  };
+  const args = fixtureSamplingArgs(WIDTH, HEIGHT);
   const info = await call<{ renderer: string; crossOriginIsolated: boolean }>(page, 'prepare', args);
   if (!info.crossOriginIsolated)
     throw new Error('the page is not cross-origin isolated: timers would be 100 µs coarse');

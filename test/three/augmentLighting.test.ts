@@ -20,39 +20,16 @@
  * - after dispose(), renderer.info.memory is back where it started; the map is re-composed only
  *   when the estimate changes.
  */
-import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import {
-  linearToSrgb8,
-  srgb8ToLinear,
-  runScenario,
-  startBrowserHarness,
-  type BrowserHarness,
-} from '../browser/harness.js';
+import { describe, expect, it } from 'vitest';
+import { linearToSrgb8, srgb8ToLinear } from '../browser/harness.js';
+import { useScenarioPage } from '../browser/scenarioPage.js';
 import type { LightingScenarios, SphereArgs } from '../browser/pages/lightingScenes.js';
 import { cieRelativeLuminance } from '../../src/solar/cieStandardSky.js';
 
 type Rgb = [number, number, number];
 
-let harness: BrowserHarness;
-let page: Page;
-
-beforeAll(async () => {
-  harness = await startBrowserHarness();
-  page = await harness.openPage('/test/browser/pages/lighting.html');
-}, 180_000);
-
-afterAll(async () => {
-  await harness?.close();
-});
-
 /** Runs scenario `name` in the page with `args` and returns its plain-data result. */
-function run<K extends keyof LightingScenarios>(
-  name: K,
-  args?: Parameters<LightingScenarios[K]>[0],
-): Promise<ReturnType<LightingScenarios[K]>> {
-  return runScenario(page, name, args);
-}
+const run = useScenarioPage<LightingScenarios>('/test/browser/pages/lighting.html');
 
 const unit = (v: Rgb): Rgb => {
   const n = Math.hypot(...v);

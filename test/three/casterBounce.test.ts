@@ -19,32 +19,14 @@
  * catcher has been drawn without it) it renders the same floats as given at construction, a
  * change of albedo makes no new program, and null takes the term out again.
  */
-import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
+import { beforeAll, describe, expect, it } from 'vitest';
+import { useScenarioPage } from '../browser/scenarioPage.js';
 import { Texture } from 'three';
-import { runScenario, startBrowserHarness, type BrowserHarness } from '../browser/harness.js';
 import { DaylightRig, ShadowCatcher, VideoBackground } from '../../src/three/index.js';
 import type { ThreeScenarios } from '../browser/pages/threeScenes.js';
 
-let harness: BrowserHarness;
-let page: Page;
-
-beforeAll(async () => {
-  harness = await startBrowserHarness();
-  page = await harness.openPage('/test/browser/pages/three.html');
-}, 180_000);
-
-afterAll(async () => {
-  await harness?.close();
-});
-
 /** Runs scenario `name` in the page with `args` and returns its plain-data result. */
-function run<K extends keyof ThreeScenarios>(
-  name: K,
-  args?: Parameters<ThreeScenarios[K]>[0],
-): Promise<ReturnType<ThreeScenarios[K]>> {
-  return runScenario(page, name, args);
-}
+const run = useScenarioPage<ThreeScenarios>('/test/browser/pages/three.html');
 
 const R = 0.5;
 const HALF_WIDTH = 2;

@@ -20,39 +20,16 @@
  * - after dispose(), renderer.info.memory is back where it started;
  * - a moved caster re-bakes the sky atlas a few tiles per update.
  */
-import type { Page } from 'playwright-core';
-import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import {
-  linearToSrgb8,
-  srgb8ToLinear,
-  runScenario,
-  startBrowserHarness,
-  type BrowserHarness,
-} from '../browser/harness.js';
+import { describe, expect, it } from 'vitest';
+import { linearToSrgb8, srgb8ToLinear } from '../browser/harness.js';
+import { useScenarioPage } from '../browser/scenarioPage.js';
 import { skyLightDirections } from '../../src/three/skyLightDirections.js';
 import type { ThreeScenarios } from '../browser/pages/threeScenes.js';
 
 type Rgb = [number, number, number];
 
-let harness: BrowserHarness;
-let page: Page;
-
-beforeAll(async () => {
-  harness = await startBrowserHarness();
-  page = await harness.openPage('/test/browser/pages/three.html');
-}, 180_000);
-
-afterAll(async () => {
-  await harness?.close();
-});
-
 /** Runs scenario `name` in the page with `args` and returns its plain-data result. */
-function run<K extends keyof ThreeScenarios>(
-  name: K,
-  args?: Parameters<ThreeScenarios[K]>[0],
-): Promise<ReturnType<ThreeScenarios[K]>> {
-  return runScenario(page, name, args);
-}
+const run = useScenarioPage<ThreeScenarios>('/test/browser/pages/three.html');
 
 function unit(v: Rgb): Rgb {
   const n = Math.hypot(...v);

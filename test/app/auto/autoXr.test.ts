@@ -14,7 +14,7 @@
  * view and be proposed again); the session ends with the GPU objects freed.
  */
 import { describe, expect, it } from 'vitest';
-import { appPath, collectedEstimates, collectEstimates, sampleManifest, waitForApi } from '../appHarness.js';
+import { collectedEstimates, collectEstimates, sampleManifest, waitForApi } from '../appHarness.js';
 import {
   useXrEmulation,
   emulationProgress,
@@ -22,11 +22,12 @@ import {
   openEmulatedApp,
   playRecording,
   pavingRatioWithUnitV,
+  SAMPLE_XR_PATH,
+  XR_VIEWPORT,
 } from '../xr/xrHarness.js';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
 import { cloudPhase, luminance } from '../sampleCloud.js';
 
-const VIEWPORT = { width: 480, height: 270 };
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
 describe('Auto in AR under WebXR emulation', () => {
@@ -37,13 +38,8 @@ describe('Auto in AR under WebXR emulation', () => {
       xr.harness,
       xr.emulatorPath,
       { cameraAccess: true, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
-      appPath({
-        sky: '8',
-        time: frame0.time_utc as string,
-        lat: String(manifest.location.latitude_deg),
-        lon: String(manifest.location.longitude_deg),
-      }),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
     const before = await page.evaluate(() => window.lumbra!.stats());

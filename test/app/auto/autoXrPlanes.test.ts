@@ -21,8 +21,14 @@
  */
 import { describe, expect, it } from 'vitest';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
-import { appPath, sampleManifest, waitForApi } from '../appHarness.js';
-import { endSessionAndExpectFreed, openEmulatedApp, useXrEmulation } from '../xr/xrHarness.js';
+import { waitForApi } from '../appHarness.js';
+import {
+  endSessionAndExpectFreed,
+  openEmulatedApp,
+  useXrEmulation,
+  SAMPLE_XR_PATH,
+  XR_VIEWPORT,
+} from '../xr/xrHarness.js';
 import {
   expectOfferOffTheWall,
   EYE,
@@ -31,10 +37,6 @@ import {
   wallHit,
   type AutoOffer,
 } from './lowWall.js';
-
-const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
-const manifest = sampleManifest();
-const frame0 = manifest.frames[0]!;
 
 describe('Auto in AR with detected planes (emulated)', () => {
   const xr = useXrEmulation();
@@ -57,13 +59,8 @@ describe('Auto in AR with detected planes (emulated)', () => {
         recordingUrl: '/examples/sample-recording/',
         walls: [WALL],
       },
-      appPath({
-        sky: '8',
-        time: frame0.time_utc as string,
-        lat: String(manifest.location.latitude_deg),
-        lon: String(manifest.location.longitude_deg),
-      }),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
     const before = await page.evaluate(() => window.lumbra!.stats());

@@ -13,7 +13,19 @@ import { afterAll, beforeAll, expect } from 'vitest';
 import { REPO_ROOT, startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import type { RecordingFrame } from '../../../src/index.js';
 import type { XrEmulationOptions } from './emulator.js';
-import { animationFrames, waitForApi } from '../appHarness.js';
+import { animationFrames, appPath, sampleManifest, waitForApi } from '../appHarness.js';
+
+/** The AR tests' view: the sample recording's aspect, so the view's projection is its camera's. */
+export const XR_VIEWPORT = { width: 480, height: 270 } as const;
+
+const sample = sampleManifest();
+/** The app's URL for the AR tests: the sample's first frame's time and place, 8 sky lights. */
+export const SAMPLE_XR_PATH = appPath({
+  sky: '8',
+  time: sample.frames[0]!.time_utc as string,
+  lat: String(sample.location.latitude_deg),
+  lon: String(sample.location.longitude_deg),
+});
 
 /** Bundles the emulator; returns the script's path and a cleanup. */
 export async function bundleEmulator(): Promise<{ path: string; remove: () => void }> {

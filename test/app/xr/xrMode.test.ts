@@ -32,7 +32,6 @@ import { magneticDeclination } from '../../../src/index.js';
 import jpeg from 'jpeg-js';
 import {
   animationFrames,
-  appPath,
   canvasPixels,
   collectedEstimates,
   collectEstimates,
@@ -51,22 +50,17 @@ import {
   shiftAnchors,
   tapAt,
   pavingRatioWithUnitV,
+  SAMPLE_XR_PATH,
+  XR_VIEWPORT,
 } from './xrHarness.js';
 import { cloudPhase, luminance } from '../sampleCloud.js';
 
 const SAMPLE = SAMPLE_DIR;
-const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
 
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
 const centre = (id: string): [number, number, number] => discCentreWorld(manifest, id);
 const OBJECT_AT: [number, number, number] = [0.3, 0, -2.954]; // the recording's app.virtual_object_world
-const query = {
-  sky: '8',
-  time: frame0.time_utc as string,
-  lat: String(manifest.location.latitude_deg),
-  lon: String(manifest.location.longitude_deg),
-};
 async function xrState(page: Page): Promise<LumbraXrState> {
   return page.evaluate(() => JSON.parse(JSON.stringify(window.lumbra!.xr)) as LumbraXrState);
 }
@@ -108,8 +102,8 @@ describe('AR mode under WebXR emulation', () => {
       xr.harness,
       xr.emulatorPath,
       { cameraAccess: false, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
-      appPath(query),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
     const before = await page.evaluate(() => window.lumbra!.stats());
@@ -168,8 +162,8 @@ describe('AR mode under WebXR emulation', () => {
       xr.harness,
       xr.emulatorPath,
       { cameraAccess: true, lightEstimation, recordingUrl: '/examples/sample-recording/' },
-      appPath(query),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
     const before = await page.evaluate(() => window.lumbra!.stats());

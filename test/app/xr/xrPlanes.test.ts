@@ -35,7 +35,6 @@ import { readRecording } from '../../../src/node/recordingFiles.js';
 import { lumbra } from '../../cli/cliHarness.js';
 import {
   animationFrames,
-  appPath,
   collectedEstimates,
   collectEstimates,
   discCentreWorld,
@@ -43,17 +42,17 @@ import {
   waitForApi,
 } from '../appHarness.js';
 import type { EmulatedWall } from './emulator.js';
-import { useXrEmulation, endSessionAndExpectFreed, openEmulatedApp, tapAt } from './xrHarness.js';
+import {
+  useXrEmulation,
+  endSessionAndExpectFreed,
+  openEmulatedApp,
+  tapAt,
+  SAMPLE_XR_PATH,
+  XR_VIEWPORT,
+} from './xrHarness.js';
 
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
-const VIEWPORT = { width: 480, height: 270 };
-const query = {
-  sky: '8',
-  time: frame0.time_utc as string,
-  lat: String(manifest.location.latitude_deg),
-  lon: String(manifest.location.longitude_deg),
-};
 const WALLS: EmulatedWall[] = [
   { atZ: 2, x0: -6, x1: 6, heightM: 7 },
   { atZ: -9, x0: -6, x1: 6, heightM: 3.5 },
@@ -112,8 +111,8 @@ describe('AR mode with plane detection (emulated)', () => {
         recordingUrl: '/examples/sample-recording/',
         walls: WALLS,
       },
-      appPath(query),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
     const before = await page.evaluate(() => window.lumbra!.stats());

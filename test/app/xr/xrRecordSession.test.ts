@@ -21,19 +21,19 @@ import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { readRecording } from '../../../src/node/recordingFiles.js';
 import { parseUtcTimeMs } from '../../../src/index.js';
 import { lumbra } from '../../cli/cliHarness.js';
+import { animationFrames, discCentreWorld, SAMPLE_DIR, sampleManifest, waitForApi } from '../appHarness.js';
 import {
-  animationFrames,
-  appPath,
-  discCentreWorld,
-  SAMPLE_DIR,
-  sampleManifest,
-  waitForApi,
-} from '../appHarness.js';
-import { useXrEmulation, openEmulatedApp, playRecording, shiftAnchors, tapAt } from './xrHarness.js';
+  useXrEmulation,
+  openEmulatedApp,
+  playRecording,
+  shiftAnchors,
+  tapAt,
+  SAMPLE_XR_PATH,
+  XR_VIEWPORT,
+} from './xrHarness.js';
 import { CLOUD_START_S } from '../sampleCloud.js';
 
 const SAMPLE = SAMPLE_DIR;
-const VIEWPORT = { width: 480, height: 270 }; // the recording's aspect: the view's projection is the camera's
 const OBJECT_AT: [number, number, number] = [0.3, 0, -2.954];
 /** Every 5th pixel is enough to tell frames apart and keeps the search fast. */
 const PIXEL_STEP = 5;
@@ -46,12 +46,6 @@ const ANCHOR_SHIFT_M = [0.01, 0, -0.01];
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
 const t0 = Date.parse(frame0.time_utc as string);
-const query = {
-  sky: '8',
-  time: frame0.time_utc as string,
-  lat: String(manifest.location.latitude_deg),
-  lon: String(manifest.location.longitude_deg),
-};
 const centre = (id: string): [number, number, number] => discCentreWorld(manifest, id);
 
 const sampleCache = new Map<number, Uint8Array>();
@@ -104,8 +98,8 @@ describe('recording an AR session under WebXR emulation', () => {
       xr.harness,
       xr.emulatorPath,
       { cameraAccess: false, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
-      appPath(query),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await enterAr(page);
     await waitForApi(page, "api.xr.status === 'no-camera-pixels'", 30_000);
@@ -127,8 +121,8 @@ describe('recording an AR session under WebXR emulation', () => {
       xr.harness,
       xr.emulatorPath,
       { cameraAccess: true, lightEstimation: null, recordingUrl: '/examples/sample-recording/' },
-      appPath(query),
-      VIEWPORT,
+      SAMPLE_XR_PATH,
+      XR_VIEWPORT,
     );
     await enterAr(page);
     await waitForApi(page, 'api.xr.cameraFrames > 2', 60_000);

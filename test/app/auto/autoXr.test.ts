@@ -24,6 +24,7 @@ import {
   pavingRatioWithUnitV,
   SAMPLE_XR_PATH,
   XR_VIEWPORT,
+  enterXr,
 } from '../xr/xrHarness.js';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
 import { cloudPhase, luminance } from '../sampleCloud.js';
@@ -41,14 +42,9 @@ describe('Auto in AR under WebXR emulation', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
-    const before = await page.evaluate(() => window.lumbra!.stats());
-    await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
-    await page.click('#mode-xr');
-    await waitForApi(
+    const before = await enterXr(
       page,
       "api.mode === 'xr' && api.xr?.groundFound === true && api.xr.cameraFrames > 2",
-      60_000,
     );
     expect(await page.locator('#auto').isVisible()).toBe(true);
 

@@ -28,6 +28,7 @@ import {
   useXrEmulation,
   SAMPLE_XR_PATH,
   XR_VIEWPORT,
+  enterXr,
 } from '../xr/xrHarness.js';
 import {
   expectOfferOffTheWall,
@@ -62,15 +63,10 @@ describe('Auto in AR with detected planes (emulated)', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
-    const before = await page.evaluate(() => window.lumbra!.stats());
-    await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
-    await page.click('#mode-xr');
     // The ground and the wall detected: Auto's next proposal has them.
-    await waitForApi(
+    const before = await enterXr(
       page,
       "api.mode === 'xr' && api.xr?.groundFound === true && api.xr.cameraFrames > 2 && api.xr.planeCount === 2",
-      60_000,
     );
     // Session frames stop the page's animation frames: buttons are clicked as DOM elements (autoXr.test.ts).
     await page.evaluate(() => document.getElementById('auto')!.click());

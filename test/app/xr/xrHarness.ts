@@ -27,6 +27,23 @@ export const SAMPLE_XR_PATH = appPath({
   lon: String(sample.location.longitude_deg),
 });
 
+/**
+ * From the app's playback (the recording shown, a few frames in) into AR: clicks the AR button
+ * and waits until `xrReady` holds (default: the session has found the ground). Returns the page's
+ * GPU object counts from before the session, for endSessionAndExpectFreed.
+ */
+export async function enterXr(
+  page: Page,
+  xrReady = "api.mode === 'xr' && api.xr?.groundFound === true",
+): Promise<{ geometries: number; textures: number }> {
+  await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
+  const before = await page.evaluate(() => window.lumbra!.stats());
+  await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
+  await page.click('#mode-xr');
+  await waitForApi(page, xrReady, 60_000);
+  return before;
+}
+
 /** Bundles the emulator; returns the script's path and a cleanup. */
 export async function bundleEmulator(): Promise<{ path: string; remove: () => void }> {
   const dir = mkdtempSync(join(tmpdir(), 'lumbra-xr-emulator-'));

@@ -52,6 +52,7 @@ import {
   pavingRatioWithUnitV,
   SAMPLE_XR_PATH,
   XR_VIEWPORT,
+  enterXr,
 } from './xrHarness.js';
 import { cloudPhase, luminance } from '../sampleCloud.js';
 
@@ -105,11 +106,7 @@ describe('AR mode under WebXR emulation', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
-    const before = await page.evaluate(() => window.lumbra!.stats());
-    await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
-    await page.click('#mode-xr');
-    await waitForApi(page, "api.mode === 'xr' && api.xr?.groundFound === true", 60_000);
+    const before = await enterXr(page);
     const start = await xrState(page);
     expect(start.features).toEqual({
       cameraAccess: false,
@@ -165,14 +162,9 @@ describe('AR mode under WebXR emulation', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
-    const before = await page.evaluate(() => window.lumbra!.stats());
-    await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
-    await page.click('#mode-xr');
-    await waitForApi(
+    const before = await enterXr(
       page,
       "api.mode === 'xr' && api.xr?.groundFound === true && api.xr.cameraFrames > 2",
-      60_000,
     );
     expect((await xrState(page)).features).toEqual({
       cameraAccess: true,

@@ -49,6 +49,7 @@ import {
   tapAt,
   SAMPLE_XR_PATH,
   XR_VIEWPORT,
+  enterXr,
 } from './xrHarness.js';
 
 const manifest = sampleManifest();
@@ -114,14 +115,9 @@ describe('AR mode with plane detection (emulated)', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
-    const before = await page.evaluate(() => window.lumbra!.stats());
-    await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
-    await page.click('#mode-xr');
-    await waitForApi(
+    const before = await enterXr(
       page,
       "api.mode === 'xr' && api.xr?.groundFound === true && api.xr.cameraFrames > 2 && api.xr.planeCount === 5",
-      60_000,
     );
     expect((await xrState(page)).features.planeDetection).toBe(true);
     const lit = discCentreWorld(manifest, 'paving-lit');

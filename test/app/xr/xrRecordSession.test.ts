@@ -16,7 +16,6 @@ import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parse } from 'csv-parse/sync';
 import jpeg from 'jpeg-js';
-import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import { readRecording } from '../../../src/node/recordingFiles.js';
 import { parseUtcTimeMs } from '../../../src/index.js';
@@ -30,6 +29,7 @@ import {
   tapAt,
   SAMPLE_XR_PATH,
   XR_VIEWPORT,
+  enterXr,
 } from './xrHarness.js';
 import { CLOUD_START_S } from '../sampleCloud.js';
 
@@ -69,13 +69,6 @@ function meanDifference(a: Uint8Array, b: Uint8Array): number {
   return sum / n;
 }
 
-async function enterAr(page: Page): Promise<void> {
-  await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
-  await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
-  await page.click('#mode-xr');
-  await waitForApi(page, "api.mode === 'xr' && api.xr?.groundFound === true", 60_000);
-}
-
 describe('recording an AR session under WebXR emulation', () => {
   const xr = useXrEmulation();
   let dir: string;
@@ -101,7 +94,7 @@ describe('recording an AR session under WebXR emulation', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await enterAr(page);
+    await enterXr(page);
     await waitForApi(page, "api.xr.status === 'no-camera-pixels'", 30_000);
     for (const point of [centre('paving-lit'), centre('paving-shadow')]) await tapAt(page, point);
     await waitForApi(page, 'api.xr.placed.length === 2', 30_000);
@@ -124,7 +117,7 @@ describe('recording an AR session under WebXR emulation', () => {
       SAMPLE_XR_PATH,
       XR_VIEWPORT,
     );
-    await enterAr(page);
+    await enterXr(page);
     await waitForApi(page, 'api.xr.cameraFrames > 2', 60_000);
     const record = page.locator('#record');
     // Waits are generous (the page renders in software on two shared cores); the conditions are exact.

@@ -90,6 +90,8 @@ export interface AugmentArgs {
   focalYPx: number;
   object: PageObject;
   render: PageRender;
+  /** The catcher's `occluderIrradiance` (the real surfaces' light), for rows that give it. */
+  occluderIrradiance?: Rgb;
   /** E⊥sun, E⊥sky (camera-linear) and ŝ (world). */
   daylight: {
     sunIrradiance: Rgb;
@@ -175,6 +177,7 @@ function renderLumbra(
   const catcher = new ShadowCatcher(rig, background, {
     size: CATCHER_SIZE_M,
     ...(options.casterBounce ? { casterAlbedo: o.albedo.map((a) => a * (1 - o.metalness)) } : {}),
+    ...(args.occluderIrradiance ? { occluderIrradiance: args.occluderIrradiance } : {}),
     ...options.catcher,
   });
   const mesh = objectMesh(args.object);

@@ -80,6 +80,13 @@ export interface AugmentConfiguration {
   render: PageRender | { kind: 'none' };
   /** A reference row (reads the answer or draws nothing): set apart in the table. */
   reference?: boolean;
+  /**
+   * The light of the recording's planes (src/estimate/occluderBounce.ts): taken off the patches
+   * before the solve (`estimate`), added to the catcher's irradiance (`catcher`, its
+   * `occluderIrradiance` at the object's foot); faces measured from the frame where it shows them
+   * (`measure`), else modelled with `albedo` (default DEFAULT_SURFACE_ALBEDO).
+   */
+  surfaces?: { estimate: boolean; catcher: boolean; measure: boolean; albedo?: number };
 }
 
 export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
@@ -158,6 +165,28 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
       "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + the catcher's `casterAlbedo` (the object's light on the ground)",
     estimate: { groundAlbedo: groundAlbedoKnown },
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster-surfaces',
+    label:
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + the planes' light (`occluderRadiance` off the patches, the catcher's `occluderIrradiance`; faces measured in the frame, else modelled)",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+    surfaces: { estimate: true, catcher: true, measure: true },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster-surfaces-modelled',
+    label: '… the same, every face modelled (albedo 0.35 assumed, no face pixels)',
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+    surfaces: { estimate: true, catcher: true, measure: false },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster-surfaces-estimate',
+    label: "… the same (faces measured, else modelled), the estimate's term only (no catcher term)",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+    surfaces: { estimate: true, catcher: false, measure: true },
   },
   {
     id: 'lumbra-caster-cie',

@@ -2,8 +2,19 @@
  * The light a row of the augmentation benchmark draws with: lumbra's estimate from the frame's
  * tapped patches with the row's options, or (reference rows) the renderer's own light.
  */
-import { estimateDaylight } from '../../src/estimate/estimateDaylight.js';
+import { estimateDaylight, type DaylightEstimate } from '../../src/estimate/estimateDaylight.js';
+import { DEFAULT_SURFACE_ALBEDO, modelledSurfaceRadiance } from '../../src/estimate/occluderBounce.js';
+import { estimateDaylightWithSurfaces } from '../../src/estimate/occluderBounceEstimate.js';
 import type { PairInput } from '../../src/estimate/pairAssessment.js';
+import { occluderFormFactors } from '../../src/geometry/occluderFormFactors.js';
+import type { LinearImage } from '../../src/radiometry/linearImage.js';
+import type { RecordingManifest } from '../../src/recording/manifest.js';
+import type { PairSample } from '../../src/recording/patchSamples.js';
+import {
+  frameFaceRadiance,
+  manifestPolygons,
+  pairSurfacesOfFrame,
+} from '../../src/recording/patchSurfaces.js';
 import { meanRelativeLuminance } from '../../src/radiometry/luminance.js';
 import type { Rgb } from '../../src/radiometry/rgb.js';
 import { resolveOptions, type AugmentConfiguration, type SceneFacts } from './configurations.js';
@@ -15,8 +26,46 @@ export interface Light {
   /** The estimate's lit and shadow patch radiances (measured, also for the true-light rows). */
   groundLit: Rgb;
   groundShadow: Rgb;
+  /** The catcher's E_occ at the object's foot (rows with `surfaces.catcher`). */
+  occluderIrradiance?: Rgb;
+  /** Estimates the surfaces' fixed point took (rows with `surfaces.estimate`). */
+  surfaceIterations?: number;
 }
 
+/** What the real-surface rows read of the frame: its planes, pixels and the object's place. */
+export interface SurfaceContext {
+  image: LinearImage;
+  manifest: RecordingManifest;
+  frameIndex: number;
+  /** The pair samples whose measurements `measured` holds, in the same order. */
+  pairSamples: readonly PairSample[];
+  /** Where the object stands on the ground (its centre's foot), world. */
+  objectFootWorld: Rgb;
+}
+
+/**
+ * E_occ = π·Σ F_i·L_i at the object's foot: the planes' form factors there, each face's radiance
+ * measured in the frame where it shows (as for the patches) else modelled under the estimate.
+ */
+function occluderIrradianceAt(
+  context: SurfaceContext,
+  estimate: DaylightEstimate,
+  measure: boolean,
+  albedo: number | undefined,
+): Rgb {
+  const polygons = manifestPolygons(context.manifest);
+  const seen = occluderFormFactors(context.objectFootWorld, [0, 1, 0], polygons).occluders;
+  const radianceOf = frameFaceRadiance(context.image, context.manifest, context.frameIndex, { measure });
+  const out: Rgb = [0, 0, 0];
+  const modelled: Rgb = [0, 0, 0];
+  for (const o of seen) {
+    const l =
+      radianceOf(o.index, o.seenSideNormalWorld) ??
+      modelledSurfaceRadiance(estimate, o.seenSideNormalWorld, albedo ?? DEFAULT_SURFACE_ALBEDO, modelled);
+    for (let c = 0; c < 3; c++) out[c]! += Math.PI * o.formFactor * l[c]!;
+  }
+  return out;
+}
 export function lightOf(
   config: AugmentConfiguration,
   measured: PairInput[],
@@ -25,6 +74,7 @@ export function lightOf(
   facts: SceneFacts,
   eSun: Rgb,
   eSky: Rgb,
+  context?: SurfaceContext,
 ): Light {
   if (config.light === 'truth') {
     // The true light; the ground radiances (for the bounce) are the patches' measured ones.
@@ -43,12 +93,32 @@ export function lightOf(
   }
   const pairOptions = resolveOptions(config.pairs, facts);
   const pairs = measured.map((p) => ({ ...p, ...pairOptions }) as PairInput);
-  const estimate = estimateDaylight({
+  const input = {
     pairs,
     sunDirectionWorld: [sun[0]!, sun[1]!, sun[2]!],
     frameMeanLuminance: meanRelativeLuminance(image),
     ...resolveOptions(config.estimate, facts),
-  } as Parameters<typeof estimateDaylight>[0]);
+  } as Parameters<typeof estimateDaylight>[0];
+  const surfaces = config.surfaces;
+  if (surfaces && !context)
+    throw new Error(`${config.id}: the real-surface rows need the frame's SurfaceContext`);
+  let iterations: number | undefined;
+  let estimate: DaylightEstimate;
+  if (surfaces?.estimate && context) {
+    const seen = pairSurfacesOfFrame(
+      context.image,
+      context.manifest,
+      context.frameIndex,
+      context.pairSamples,
+      {
+        measure: surfaces.measure,
+        ...(surfaces.albedo !== undefined && { albedo: surfaces.albedo }),
+      },
+    );
+    const solved = estimateDaylightWithSurfaces(input, seen);
+    estimate = solved.estimate;
+    iterations = solved.iterations;
+  } else estimate = estimateDaylight(input);
   const ground = {
     groundLit: [...estimate.groundRadianceLit] as Rgb,
     groundShadow: [...estimate.groundRadianceShadow] as Rgb,
@@ -59,5 +129,10 @@ export function lightOf(
     sky: [...estimate.skyIrradiance] as Rgb,
     status: estimate.status,
     ...ground,
+    ...(surfaces?.catcher &&
+      context && {
+        occluderIrradiance: occluderIrradianceAt(context, estimate, surfaces.measure, surfaces.albedo),
+      }),
+    ...(iterations !== undefined && { surfaceIterations: iterations }),
   };
 }

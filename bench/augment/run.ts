@@ -136,7 +136,8 @@ async function main(): Promise<void> {
         const image = await readFrameImage(recording, index);
         const sun = frameSunDirectionWorld(manifest, frame);
         const samples = samplePatches(image, manifest, index);
-        const measured = pairMeasurements(samples).flatMap((p) => (p.measurement ? [p.measurement] : []));
+        const pairSamples = pairMeasurements(samples).filter((p) => p.measurement !== null);
+        const measured = pairSamples.map((p) => p.measurement!);
         const frameRgba = await rgba8(join(dir, frame.image!));
         const frameBase64 = Buffer.from(flipRows(frameRgba.data, width, height)).toString('base64');
         for (const object of meta.objects) {
@@ -165,7 +166,13 @@ async function main(): Promise<void> {
             model: object.model,
           };
           for (const config of configs) {
-            const daylight = lightOf(config, measured, sun, image, facts, eSun, eSky);
+            const daylight = lightOf(config, measured, sun, image, facts, eSun, eSky, {
+              image,
+              manifest,
+              frameIndex: index,
+              pairSamples,
+              objectFootWorld: [object.center[0], 0, object.center[2]],
+            });
             const augmented =
               config.render.kind === 'none'
                 ? frameRgba.data
@@ -177,6 +184,7 @@ async function main(): Promise<void> {
                     focalYPx: frame.camera.intrinsics.fy,
                     object: pageObject,
                     render: config.render,
+                    ...(daylight.occluderIrradiance && { occluderIrradiance: daylight.occluderIrradiance }),
                     daylight: {
                       sunIrradiance: daylight.sun,
                       skyIrradiance: daylight.sky,

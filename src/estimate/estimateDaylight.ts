@@ -24,6 +24,8 @@ import {
 import { createFusedRatio, fusePairs } from './pairFusion.js';
 import { solveIrradiance, type IrradianceSolution } from './irradianceSolution.js';
 import { GROUND_ALBEDO_RANGE, groundAlbedoScale } from './groundAlbedo.js';
+import { occluderRadianceProblem, withoutOccluderLight } from './occluderBounce.js';
+import type { PatchMeasurement } from './patchMeasurement.js';
 import { pairIsUsed, statusHasEstimate, type EstimateStatus } from './status.js';
 import { DEFAULT_MEAN_ALBEDO, MEAN_ALBEDO_RANGE, whiteBalanceConstant } from './whiteBalance.js';
 
@@ -263,9 +265,20 @@ export function estimateDaylight(
   let spare = spares.get(result);
   if (!spare) spares.set(result, (spare = []));
   const count = input.pairs.length;
+  // The pairs as Eq. 6–8 see them: the real surfaces' light taken off where a pair gives it.
+  const solved = scratchSolvedPairs;
+  solved.length = 0;
   for (let i = 0; i < count; i++) {
     const pair = pairResultAt(i, spare);
-    assessPair(input.pairs[i]!, i, sun, thresholds, pair);
+    const given = input.pairs[i]!;
+    const corrected = pairWithoutOccluderLight(given, i, groundAlbedo, result.warnings);
+    assessPair(typeof corrected === 'string' ? given : corrected, i, sun, thresholds, pair);
+    if (typeof corrected === 'string' && pairIsUsed(pair.status)) {
+      pair.status = 'invalid-input';
+      pair.reason = corrected;
+    } else if (corrected !== given && typeof corrected !== 'string' && TOO_DARK.includes(pair.status))
+      pair.reason += OCCLUDER_TOO_BRIGHT;
+    solved.push(typeof corrected === 'string' ? given : corrected);
     result.pairs.push(pair);
   }
   const fused = fusePairs(result.pairs, count, scratchFused);
@@ -310,7 +323,7 @@ export function estimateDaylight(
   solveIrradiance(ratio, 1, vWb, nWbS, scratchUnit); // Eq. 9, 12, 13 with k = 1
   const kGround = groundAlbedoScale(
     result.pairs,
-    input.pairs,
+    solved,
     groundAlbedo,
     scratchUnit.sunIrradiance,
     scratchUnit.skyIrradiance,
@@ -326,6 +339,92 @@ export function estimateDaylight(
 }
 
 const ZERO_RATIO: Readonly<Rgb> = [0, 0, 0];
+
+/** Every field of a PairInput, so that a copy misses none (a new field fails to compile here). */
+const PAIR_FIELDS = {
+  id: true,
+  lit: true,
+  shadow: true,
+  litNormalWorld: true,
+  skyVisibilityLit: true,
+  skyVisibilityShadow: true,
+  groundAlbedo: true,
+  occluderRadiance: true,
+} as const satisfies Record<keyof PairInput, true>;
+const PAIR_KEYS = Object.keys(PAIR_FIELDS) as (keyof PairInput)[];
+const PATCH_FIELDS = {
+  meanLinear: true,
+  pixelCount: true,
+  standardDeviation: true,
+  clippedFraction: true,
+} as const satisfies Record<keyof PatchMeasurement, true>;
+const PATCH_KEYS = Object.keys(PATCH_FIELDS) as (keyof PatchMeasurement)[];
+
+function copyPatch(from: PatchMeasurement, to: PatchMeasurement, mean: Rgb): PatchMeasurement {
+  const target = to as Record<keyof PatchMeasurement, unknown>;
+  for (const key of PATCH_KEYS) target[key] = from[key];
+  to.meanLinear = mean;
+  return to;
+}
+
+interface CorrectedPair {
+  pair: PairInput;
+  lit: PatchMeasurement;
+  shadow: PatchMeasurement;
+  litMean: Rgb;
+  shadowMean: Rgb;
+}
+/** Per pair index, the copy a pair with `occluderRadiance` is solved as (made once, reused). */
+const scratchCorrected: CorrectedPair[] = [];
+const scratchSolvedPairs: PairInput[] = [];
+const TOO_DARK: readonly string[] = ['lit-too-dark', 'shadow-too-dark'];
+const OCCLUDER_TOO_BRIGHT =
+  " once the real surfaces' light (ρ_g·Σ F·L, occluderRadiance) is taken off: is that light overestimated?";
+
+function isRgbLike(v: unknown): boolean {
+  return (Array.isArray(v) || ArrayBuffer.isView(v)) && (v as ArrayLike<unknown>).length === 3;
+}
+
+/**
+ * `given` itself when it has no `occluderRadiance` (or cannot be corrected: no ground albedo, a
+ * warning then; patches the assessment rejects anyway); a copy with ρ_g·Σ F·L taken off each
+ * patch mean (occluderBounce.ts) when it has; the reason when the option is malformed.
+ */
+function pairWithoutOccluderLight(
+  given: PairInput,
+  index: number,
+  defaultAlbedo: number | undefined,
+  warnings: string[],
+): PairInput | string {
+  const occluder = given?.occluderRadiance;
+  if (occluder === undefined) return given;
+  const problem = occluderRadianceProblem(occluder);
+  if (problem !== null) return problem;
+  if (!isRgbLike(given.lit?.meanLinear) || !isRgbLike(given.shadow?.meanLinear)) return given;
+  const albedo = given.groundAlbedo ?? defaultAlbedo;
+  if (albedo === undefined || !(albedo >= GROUND_ALBEDO_RANGE.min && albedo <= GROUND_ALBEDO_RANGE.max)) {
+    if (albedo === undefined)
+      warnings.push(
+        `pair ${typeof given.id === 'string' ? given.id : index}: occluderRadiance needs the ground's albedo (groundAlbedo); left out`,
+      );
+    return given;
+  }
+  let c = scratchCorrected[index];
+  if (c === undefined) {
+    const litMean: Rgb = [0, 0, 0];
+    const shadowMean: Rgb = [0, 0, 0];
+    const lit: PatchMeasurement = { meanLinear: litMean };
+    const shadow: PatchMeasurement = { meanLinear: shadowMean };
+    c = scratchCorrected[index] = { pair: { lit, shadow }, lit, shadow, litMean, shadowMean };
+  }
+  const pair = c.pair as Record<keyof PairInput, unknown>;
+  for (const key of PAIR_KEYS) pair[key] = given[key];
+  withoutOccluderLight(given.lit.meanLinear, albedo, occluder.lit, c.litMean);
+  withoutOccluderLight(given.shadow.meanLinear, albedo, occluder.shadow, c.shadowMean);
+  c.pair.lit = copyPatch(given.lit, c.lit, c.litMean);
+  c.pair.shadow = copyPatch(given.shadow, c.shadow, c.shadowMean);
+  return c.pair;
+}
 
 function allFinite(v: ArrayLike<number>): boolean {
   for (let i = 0; i < v.length; i++) if (!Number.isFinite(v[i])) return false;

@@ -9,6 +9,7 @@ import { unoccludedSkyVisibility } from '../geometry/unoccludedSkyVisibility.js'
 import { DEG_PER_RAD, RAD_PER_DEG } from '../math/angles.js';
 import { dot, isFiniteVec3, normalize, type Vec3 } from '../math/vec3.js';
 import { GROUND_ALBEDO_RANGE } from './groundAlbedo.js';
+import type { OccluderRadiance } from './occluderBounce.js';
 import type { PatchMeasurement } from './patchMeasurement.js';
 import type { PairStatus } from './status.js';
 import {
@@ -37,6 +38,14 @@ export interface PairInput {
    * of Eq. 10 (groundAlbedo.ts). Default: EstimateInput.groundAlbedo, else none.
    */
   groundAlbedo?: number;
+  /**
+   * The light known real surfaces (walls, canopies) reflect onto the two patches, Σ F_i·L_i per
+   * channel in camera-linear radiance units (occluderBounce.ts): the estimator takes ρ_g times it
+   * off each patch mean before Eq. 8 and the scale, so that a sunlit wall is not read as sun.
+   * Needs the ground albedo (`groundAlbedo` here or in EstimateInput); without one it is left out
+   * with a warning. Default: none (the pair is solved exactly as without the option).
+   */
+  occluderRadiance?: OccluderRadiance;
 }
 
 export interface PairThresholds {

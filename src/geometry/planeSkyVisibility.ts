@@ -64,8 +64,8 @@ const UP: Vec3 = [0, 1, 0];
 
 const dot3 = (a: Readonly<Vec3>, b: Readonly<Vec3>): number => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 
-/** Newell's normal (twice the vector area) of a polygon, or null when it has no area. */
-function newellNormal(points: readonly Readonly<Vec3>[]): Vec3 | null {
+/** Newell's normal (twice the vector area) of a polygon, unit, or null when it has no area. */
+export function newellNormal(points: readonly Readonly<Vec3>[]): Vec3 | null {
   let x = 0;
   let y = 0;
   let z = 0;
@@ -103,7 +103,7 @@ export function occluderPolygonProblem(points: readonly Readonly<Vec3>[]): Occlu
  * Whether a clipped polygon rises out of the point's own plane and horizon at all: one lying in
  * them (the ground under a level patch) hides no direction, though its edge sum would say ±1.
  */
-function risesAbove(polygon: readonly Vec3[], x: Readonly<Vec3>, n: Readonly<Vec3>): boolean {
+export function risesAbove(polygon: readonly Vec3[], x: Readonly<Vec3>, n: Readonly<Vec3>): boolean {
   let aboveTangent = 0;
   let aboveHorizon = 0;
   let size = 0;
@@ -127,7 +127,7 @@ export const SUPPORT_MAX_DISTANCE_M = 0.1;
  * centimetre or two off the hit test's point; taken as an occluder just above the point it would
  * hide nearly the whole sky.
  */
-function isSupportingSurface(
+export function isSupportingSurface(
   points: readonly Readonly<Vec3>[],
   x: Readonly<Vec3>,
   n: Readonly<Vec3>,

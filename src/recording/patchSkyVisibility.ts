@@ -32,7 +32,10 @@ export interface PatchSkyVisibility {
 }
 
 /** Points and weights that average a quantity over a patch shape. */
-function shapeQuadrature(shape: PatchShape, normalWorld: Readonly<Vec3>): { point: Vec3; weight: number }[] {
+export function shapeQuadrature(
+  shape: PatchShape,
+  normalWorld: Readonly<Vec3>,
+): { point: Vec3; weight: number }[] {
   if (shape.type === 'disc') {
     const n = normalize(normalWorld) ?? [0, 1, 0];
     // Two axes in the disc's plane.

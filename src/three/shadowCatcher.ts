@@ -45,6 +45,14 @@ export interface ShadowCatcherOptions {
    * none (the shader is then the plain Eq. 15 one). `catcher.casterAlbedo` changes it later.
    */
   casterAlbedo?: number | ArrayLike<number>;
+  /**
+   * E_occ: the irradiance known real surfaces (walls, canopies) reflect onto this surface where
+   * the augmentation stands, per channel, linear, in the estimate's irradiance units (E⊥sun,
+   * E⊥sky): π·Σ F_i·L_i, src/estimate/occluderBounce.ts. Added to the irradiance before and after
+   * the augmentation alike, so that the virtual shadow keeps the wall's light the real ground
+   * around it has. Default: none (the plain shader). `catcher.occluderIrradiance` changes it later.
+   */
+  occluderIrradiance?: ArrayLike<number>;
 }
 
 export const DEFAULT_SHADOW_CATCHER_SIZE = 4;
@@ -58,11 +66,16 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
   private readonly background: VideoBackground;
   /** Whether the program has the bounce term (LUMBRA_CASTER_BOUNCE). */
   private casterBounce = false;
+  /** Whether the program has the real surfaces' term (LUMBRA_OCCLUDER_BOUNCE). */
+  private occluderBounce = false;
 
   constructor(rig: DaylightRig, background: VideoBackground, options: ShadowCatcherOptions = {}) {
     // Checked before anything is made, so that a bad option leaks nothing.
     const casterAlbedo = new Color(0, 0, 0);
     if (options.casterAlbedo !== undefined) setAlbedoRgb(casterAlbedo, options.casterAlbedo);
+    const occluderIrradiance = new Color(0, 0, 0);
+    if (options.occluderIrradiance !== undefined)
+      setIrradianceRgb(occluderIrradiance, options.occluderIrradiance);
     let geometry = options.geometry;
     const mapSize = options.skyVisibilityMapSizePx ?? (geometry ? 0 : DEFAULT_SKY_VISIBILITY_MAP_SIZE_PX);
     if (!(Number.isInteger(mapSize) && mapSize >= 0 && mapSize <= 4096))
@@ -79,6 +92,7 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     // switched on after construction by a define alone.
     own.lumbraCasterAlbedo = { value: casterAlbedo };
     own.lumbraCasterSphere = { value: new Vector4(0, 0, 0, 0) };
+    own.lumbraOccluderIrradiance = { value: occluderIrradiance };
     const material = new ShaderMaterial({
       name: SHADOW_CATCHER_SHADER.name,
       // Own uniforms cloned; the rig's and the video's shared by reference.
@@ -95,6 +109,7 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     this.background = background;
     this.skyVisibilityMap = skyVisibilityMap;
     if (options.casterAlbedo !== undefined) this.casterAlbedo = options.casterAlbedo;
+    if (options.occluderIrradiance !== undefined) this.occluderIrradiance = options.occluderIrradiance;
     if (skyVisibilityMap) rig.addSkyShadowDependent(this);
     this.name = 'ShadowCatcher';
     this.castShadow = false; // a real surface: it receives, never casts
@@ -172,6 +187,35 @@ export class ShadowCatcher extends Mesh<BufferGeometry, ShaderMaterial> implemen
     this.material.needsUpdate = true;
   }
 
+  /**
+   * E_occ, the real surfaces' light on this surface (linear r, g, b in the estimate's irradiance
+   * units; a copy), or null when the term is off. Set three finite numbers ≥ 0 (validated; the
+   * catcher is unchanged when it throws), e.g. each time the estimate changes, or null to take
+   * the term out. Changing the value is one uniform; switching the term on or off changes the
+   * program, as for `casterAlbedo`. Off, the shader is exactly the one without the option.
+   */
+  get occluderIrradiance(): [number, number, number] | null {
+    if (!this.occluderBounce) return null;
+    const value = (this.material.uniforms.lumbraOccluderIrradiance as IUniform<Color>).value;
+    return [value.r, value.g, value.b];
+  }
+
+  set occluderIrradiance(value: ArrayLike<number> | null) {
+    const defines = this.material.defines as Record<string, string>;
+    if (value === null) {
+      if (!this.occluderBounce) return;
+      delete defines.LUMBRA_OCCLUDER_BOUNCE;
+      this.occluderBounce = false;
+      this.material.needsUpdate = true;
+      return;
+    }
+    setIrradianceRgb((this.material.uniforms.lumbraOccluderIrradiance as IUniform<Color>).value, value);
+    if (this.occluderBounce) return;
+    defines.LUMBRA_OCCLUDER_BOUNCE = '';
+    this.occluderBounce = true;
+    this.material.needsUpdate = true;
+  }
+
   /** @internal Called by the rig's `update()`. */
   isSkyShadowStale(skyShadowVersion: number): boolean {
     if (!this.skyVisibilityMap) return false;
@@ -226,6 +270,20 @@ function setAlbedoRgb(target: Color, value: number | ArrayLike<number>): void {
     );
   if (single) target.setRGB(value, value, value);
   else target.setRGB(value[0]!, value[1]!, value[2]!);
+}
+
+/** Writes three finite numbers ≥ 0 into `target`; else a RangeError and `target` untouched. */
+function setIrradianceRgb(target: Color, value: ArrayLike<number>): void {
+  const ok =
+    value !== null &&
+    typeof value === 'object' &&
+    value.length === 3 &&
+    [value[0], value[1], value[2]].every((x) => typeof x === 'number' && Number.isFinite(x) && x >= 0);
+  if (!ok)
+    throw new RangeError(
+      `occluderIrradiance ${JSON.stringify(value === null || typeof value !== 'object' ? value : Array.from(value as ArrayLike<unknown>))} is not three finite numbers ≥ 0`,
+    );
+  target.setRGB(value[0]!, value[1]!, value[2]!);
 }
 
 function isAlbedo(x: unknown): x is number {

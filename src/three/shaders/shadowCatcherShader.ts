@@ -21,6 +21,13 @@
  * With LUMBRA_CASTER_BOUNCE (the catcher's `casterAlbedo` option) the "after" irradiance also
  * holds the light the virtual objects reflect onto the surface, on the share of the sky they hide
  * (casterBounceGlsl.ts); without it the shader is the one above, to the instruction.
+ *
+ * With LUMBRA_OCCLUDER_BOUNCE (the catcher's `occluderIrradiance` option) both irradiances also
+ * hold E_occ, the light known real surfaces (a sunlit wall) reflect onto the surface
+ * (src/estimate/occluderBounce.ts: π·Σ F_i·L_i): the augmentation hides little of a wall that
+ * stands metres away, so that light reaches its shadow as it reaches the ground around it, and the
+ * shadow is not darkened by it:
+ *   P = P* · (… after … + E_occ) / (… before … + E_occ)
  */
 import { CASTER_BOUNCE_PARS } from './casterBounceGlsl.js';
 import { DAYLIGHT_LIGHTING_PARS } from './daylightLightingGlsl.js';
@@ -65,6 +72,9 @@ ${VIDEO_PARS}
 	uniform float lumbraSkyCosineSumBefore;
 	${SKY_MAP_WARP}
 #endif
+#ifdef LUMBRA_OCCLUDER_BOUNCE
+	uniform vec3 lumbraOccluderIrradiance; // E_occ, linear, the estimate's irradiance units
+#endif
 #ifdef LUMBRA_CASTER_BOUNCE
 ${GROUND_BOUNCE_PARS}
 ${CASTER_BOUNCE_PARS}
@@ -91,13 +101,20 @@ void main() {
 	vec3 skyBefore = lumbraSkyVisibilityBefore * lumbraSkyIrradianceOn( n, vec2( 1.0 ) );
 	vec3 before = sunBefore + skyBefore;
 	vec3 after = sunAfter + lumbraSkyVisibilityBefore * lumbraSkyIrradianceOn( n, sky );
+	vec3 shadeBefore = skyBefore; // the light of this ground where a sun shadow lies
+	#ifdef LUMBRA_OCCLUDER_BOUNCE
+		// The real surfaces' light, before and after alike (the augmentation hides little of it).
+		before += lumbraOccluderIrradiance;
+		after += lumbraOccluderIrradiance;
+		shadeBefore += lumbraOccluderIrradiance;
+	#endif
 	#ifdef LUMBRA_CASTER_BOUNCE
 		// F: the geometric share of the hemisphere the casters hide (not the sky's weighted one).
 		float hidden = lumbraUnoccludedSkyVisibility( n ) * ( 1.0 - geometricShare );
 		vec3 shadeShare = vec3(
-			before.r > 0.0 ? skyBefore.r / before.r : 1.0,
-			before.g > 0.0 ? skyBefore.g / before.g : 1.0,
-			before.b > 0.0 ? skyBefore.b / before.b : 1.0 );
+			before.r > 0.0 ? shadeBefore.r / before.r : 1.0,
+			before.g > 0.0 ? shadeBefore.g / before.g : 1.0,
+			before.b > 0.0 ? shadeBefore.b / before.b : 1.0 );
 		after += lumbraCasterBounce( vLumbraPositionWorld, n, hidden, videoLinear, shadeShare, lumbraSkyVisibilityBefore );
 	#endif
 	vec3 ratio = vec3( // Eq. 15; no light at all before: nothing to darken

@@ -264,6 +264,10 @@ const scenarios = {
      * render at the last sky light count (appended to `images`).
      */
     casterAlbedoAfterwards?: (number | Rgb | null)[];
+    /** The catcher's occluderIrradiance option (absent: not set). */
+    occluderIrradiance?: Rgb;
+    /** As casterAlbedoAfterwards, for `catcher.occluderIrradiance` (after those). */
+    occluderIrradianceAfterwards?: (Rgb | null)[];
     /** The video's linear value (default 1). */
     video?: number;
   }) {
@@ -286,6 +290,7 @@ const scenarios = {
     const catcher = new ShadowCatcher(rig, background, {
       size: 4 * args.halfWidth,
       ...(args.casterAlbedo === undefined ? {} : { casterAlbedo: args.casterAlbedo }),
+      ...(args.occluderIrradiance === undefined ? {} : { occluderIrradiance: args.occluderIrradiance }),
       ...(args.skyVisibilityMapSizePx === undefined
         ? {}
         : { skyVisibilityMapSizePx: args.skyVisibilityMapSizePx }),
@@ -308,6 +313,7 @@ const scenarios = {
       red: number[];
       programs: number;
       casterAlbedo: Rgb | null;
+      occluderIrradiance: Rgb | null;
     }[] = [];
     const draw = (count: number): void => {
       rig.skyLightCount = count;
@@ -320,11 +326,16 @@ const scenarios = {
         red: rgba.filter((_, i) => i % 4 === 0),
         programs: renderer.info.programs?.length ?? -1,
         casterAlbedo: catcher.casterAlbedo,
+        occluderIrradiance: catcher.occluderIrradiance,
       });
     };
     for (const count of args.skyLightCounts) draw(count);
     for (const albedo of args.casterAlbedoAfterwards ?? []) {
       catcher.casterAlbedo = albedo;
+      draw(args.skyLightCounts[args.skyLightCounts.length - 1]!);
+    }
+    for (const irradiance of args.occluderIrradianceAfterwards ?? []) {
+      catcher.occluderIrradiance = irradiance;
       draw(args.skyLightCounts[args.skyLightCounts.length - 1]!);
     }
     renderer.setRenderTarget(null);

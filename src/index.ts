@@ -215,6 +215,40 @@ export {
   type SkyVisibilitySource,
 } from './recording/patchSkyVisibility.js';
 
+// The light known real surfaces (planes) reflect onto the patches: form factors per plane, the
+// faces' radiance measured in the frame or modelled, and the estimate with that light taken off.
+export {
+  DEFAULT_SPLIT_GRID,
+  occluderFormFactors,
+  type OccluderFormFactor,
+  type OccluderFormFactors,
+} from './geometry/occluderFormFactors.js';
+export { firstHitPolygonMap, planeFacePixels } from './geometry/planeFacePixels.js';
+export {
+  DEFAULT_SURFACE_ALBEDO,
+  modelledSurfaceRadiance,
+  seenSurfaceRadiance,
+  type OccluderRadiance,
+  type SeenSurface,
+  type SurfaceLight,
+} from './estimate/occluderBounce.js';
+export {
+  estimateDaylightWithSurfaces,
+  type PairSurfaces,
+  type PatchSurface,
+  type SurfaceBounceEstimate,
+  type SurfaceBounceOptions,
+} from './estimate/occluderBounceEstimate.js';
+export {
+  frameFaceRadiance,
+  manifestPolygons,
+  pairSurfacesOfFrame,
+  patchSurfaceFormFactors,
+  patchSurfaces,
+  type FaceRadiance,
+  type PatchSurfacesOptions,
+} from './recording/patchSurfaces.js';
+
 // Automatic lit/shadow pairs: proposals from one image, and their measurement for the estimator.
 export {
   DEFAULT_PROPOSE_PAIRS_OPTIONS,

@@ -17,6 +17,18 @@ export interface SceneFacts {
   groundMaterial: string;
   /** Its mean albedo's relative luminance (Eq. 11). */
   groundAlbedo: number;
+  /** The scene's scene name (e.g. wall-paving-z40). */
+  scene: string;
+}
+
+/**
+ * The relative luminance (Eq. 11) of the generator's albedo for the boxes of a scene
+ * (bench/scenes/lumbra_scenes/layouts.py): the walls are PLASTER (0.55, 0.50, 0.44), the
+ * canopies GREY_CONCRETE (0.42, 0.41, 0.39) — what a person who knows the wall would give.
+ */
+export function surfaceAlbedoKnown(scene: SceneFacts): number {
+  const [r, g, b] = scene.scene.startsWith('wall-') ? [0.55, 0.5, 0.44] : [0.42, 0.41, 0.39];
+  return 0.2126 * r + 0.7152 * g + 0.0722 * b;
 }
 
 /** An option's value, or a function of the scene giving it. */
@@ -86,7 +98,12 @@ export interface AugmentConfiguration {
    * `occluderIrradiance` at the object's foot); faces measured from the frame where it shows them
    * (`measure`), else modelled with `albedo` (default DEFAULT_SURFACE_ALBEDO).
    */
-  surfaces?: { estimate: boolean; catcher: boolean; measure: boolean; albedo?: number };
+  surfaces?: {
+    estimate: boolean;
+    catcher: boolean;
+    measure: boolean;
+    albedo?: number | ((scene: SceneFacts) => number);
+  };
 }
 
 export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
@@ -169,24 +186,31 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
   {
     id: 'ground-albedo-bounce-environment-caster-surfaces',
     label:
-      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + the planes' light (`occluderRadiance` off the patches, the catcher's `occluderIrradiance`; faces measured in the frame, else modelled)",
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + the planes' light (`occluderRadiance` off the patches, the catcher's `occluderIrradiance`; faces measured in the frame where shown, else modelled with albedo 0.35)",
     estimate: { groundAlbedo: groundAlbedoKnown },
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
     surfaces: { estimate: true, catcher: true, measure: true },
   },
   {
-    id: 'ground-albedo-bounce-environment-caster-surfaces-modelled',
-    label: '… the same, every face modelled (albedo 0.35 assumed, no face pixels)',
+    id: 'ground-albedo-bounce-environment-caster-surfaces-known',
+    label: "… the same, the planes' albedo known (the generator's wall and canopy albedo)",
     estimate: { groundAlbedo: groundAlbedoKnown },
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
-    surfaces: { estimate: true, catcher: true, measure: false },
+    surfaces: { estimate: true, catcher: true, measure: true, albedo: surfaceAlbedoKnown },
   },
   {
     id: 'ground-albedo-bounce-environment-caster-surfaces-estimate',
-    label: "… the same (faces measured, else modelled), the estimate's term only (no catcher term)",
+    label: "… the planes' light (albedo 0.35) in the estimate only (no catcher term)",
     estimate: { groundAlbedo: groundAlbedoKnown },
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
     surfaces: { estimate: true, catcher: false, measure: true },
+  },
+  {
+    id: 'ground-albedo-bounce-environment-caster-surfaces-catcher',
+    label: "… the planes' light (albedo 0.35) in the catcher only (the estimate without it)",
+    estimate: { groundAlbedo: groundAlbedoKnown },
+    render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
+    surfaces: { estimate: false, catcher: true, measure: true },
   },
   {
     id: 'lumbra-caster-cie',

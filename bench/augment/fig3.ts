@@ -59,6 +59,7 @@ async function main(): Promise<void> {
   const facts: SceneFacts = {
     groundMaterial: meta.ground_material,
     groundAlbedo: luminance(meta.ground_albedo),
+    scene: SCENE,
   };
   const config = CONFIGURATIONS.find((c) => c.id === 'ground-albedo')!;
   const light = lightOf(config, measured, sun, image, facts, eSun, eSky);

@@ -102,6 +102,7 @@ export function lightOf(
   const surfaces = config.surfaces;
   if (surfaces && !context)
     throw new Error(`${config.id}: the real-surface rows need the frame's SurfaceContext`);
+  const surfaceAlbedo = typeof surfaces?.albedo === 'function' ? surfaces.albedo(facts) : surfaces?.albedo;
   let iterations: number | undefined;
   let estimate: DaylightEstimate;
   if (surfaces?.estimate && context) {
@@ -112,7 +113,7 @@ export function lightOf(
       context.pairSamples,
       {
         measure: surfaces.measure,
-        ...(surfaces.albedo !== undefined && { albedo: surfaces.albedo }),
+        ...(surfaceAlbedo !== undefined && { albedo: surfaceAlbedo }),
       },
     );
     const solved = estimateDaylightWithSurfaces(input, seen);
@@ -131,7 +132,7 @@ export function lightOf(
     ...ground,
     ...(surfaces?.catcher &&
       context && {
-        occluderIrradiance: occluderIrradianceAt(context, estimate, surfaces.measure, surfaces.albedo),
+        occluderIrradiance: occluderIrradianceAt(context, estimate, surfaces.measure, surfaceAlbedo),
       }),
     ...(iterations !== undefined && { surfaceIterations: iterations }),
   };

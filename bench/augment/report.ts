@@ -144,6 +144,8 @@ const PER_SCENE = [
   'truth-light',
   'ground-albedo-bounce-environment',
   'ground-albedo-bounce-environment-caster',
+  'ground-albedo-bounce-environment-caster-surfaces',
+  'ground-albedo-bounce-environment-caster-surfaces-known',
   'ground-albedo-bounce-environment-caster-cie',
 ];
 

@@ -127,6 +127,7 @@ async function main(): Promise<void> {
       const facts: SceneFacts = {
         groundMaterial: meta.ground_material,
         groundAlbedo: luminance(meta.ground_albedo),
+        scene,
       };
       for (const [index, frame] of manifest.frames.entries()) {
         const truth = frame.ground_truth!;

@@ -135,6 +135,7 @@ async function main(): Promise<void> {
       const facts: SceneFacts = {
         groundMaterial: meta.ground_material,
         groundAlbedo: luminance(meta.ground_albedo),
+        scene,
       };
       const light = lightOf(lumbra, measured, sun, image, facts, eSun, eSky);
       const frame8 = (await rgba8(join(dir, frame.image!))).data;

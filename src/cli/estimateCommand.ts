@@ -46,7 +46,7 @@ export const ESTIMATE_HELP = `Usage:
                   [--sky-visibility-shadow V] [--mean-albedo A | --ground-albedo [PAIR=]A|MATERIAL …] [--linear]
   lumbra estimate --recording DIR|FILE.zip [--auto] [--raw] [--plot FILE.svg]
                   [--mean-albedo A | --ground-albedo [PAIR=]A|MATERIAL …] [--max-megapixels N] [--max-seconds S]
-                  [--planes FILE.json] [--sky-visibility-from recording|planes|tilt]
+                  [--planes FILE.json] [--sky-visibility-from recording|planes|tilt] [--surface-light]
 
 Sun and sky irradiance, per channel, in the image's own linear units (Bertolini & Madsen 2020,
 Eq. 8–13, with Eq. 13 corrected). Pairs: the n-th --lit goes with the n-th --shadow; each is a
@@ -102,6 +102,10 @@ Options:
                              (default: a patch's own sky_visibility, else from planes, else
                              (1 + cos t)/2 for its tilt), planes (ignore given values) or tilt;
                              stderr names each patch's V_s and its source
+  --surface-light            recording: take the light the planes reflect onto the patches off
+                             them before the solve (a sunlit wall's light is otherwise read as
+                             sun); each face measured in the frame where it shows, unclipped,
+                             else modelled (albedo 0.35). Needs planes and --ground-albedo
   --verbose                  on an error, list every problem
   -h, --help                 this text
 ${SUN_DIRECTION_HELP}
@@ -178,7 +182,7 @@ export async function runEstimate(argv: string[], io: CliIo): Promise<number> {
     throw new CliError(
       'give --image FILE (with --lit and --shadow) or --recording DIR; see lumbra estimate --help',
     );
-  const recordingOnly = (['raw', 'plot', 'max-megapixels', 'max-seconds'] as const).filter(
+  const recordingOnly = (['raw', 'plot', 'max-megapixels', 'max-seconds', 'surface-light'] as const).filter(
     (k) => values[k] !== undefined,
   );
   if (recordingOnly.length > 0)

@@ -15,6 +15,7 @@ import { stringify as stringifyCsv } from 'csv-stringify/sync';
 import { writeFileSync } from 'node:fs';
 import { DaylightFilter } from '../estimate/daylightFilter.js';
 import { estimateDaylight } from '../estimate/estimateDaylight.js';
+import { estimateDaylightWithSurfaces } from '../estimate/occluderBounceEstimate.js';
 import type { Vec3 } from '../math/vec3.js';
 import { readRegularFile, regularFileProblem } from '../node/boundedRead.js';
 import { ImageDecodeError, type DecodedImage } from '../node/decodeImage.js';
@@ -30,6 +31,7 @@ import {
 } from '../recording/manifest.js';
 import { pairMeasurements, samplePatches, type PatchSample } from '../recording/patchSamples.js';
 import type { SkyVisibilitySource } from '../recording/patchSkyVisibility.js';
+import { pairSurfacesOfFrame } from '../recording/patchSurfaces.js';
 import { formatRecordingErrors, validateRecording } from '../recording/validate.js';
 import { CliError, EXIT } from './cliError.js';
 import type { CliIo } from './cliIo.js';
@@ -47,6 +49,7 @@ export const RECORDING_OPTIONS = {
   'max-seconds': { type: 'string' },
   planes: { type: 'string' },
   'sky-visibility-from': { type: 'string' },
+  'surface-light': { type: 'boolean' },
 } as const;
 
 /** Default work budget of one recording: decoded megapixels (10 000 frames of 1920×1080) … */
@@ -153,6 +156,7 @@ interface RecordingValues {
   'max-seconds'?: string;
   planes?: string;
   'sky-visibility-from'?: string;
+  'surface-light'?: boolean;
   auto?: boolean;
 }
 
@@ -198,6 +202,19 @@ export async function runRecordingEstimate(
       '--ground-albedo PAIR=…: --auto proposes its own pairs, which have no names; give one value for all',
     );
   checkGroundAlbedoPairs(groundAlbedo, [...new Set(manifest.patches.map((p) => p.pair))]);
+  const surfaceLight = values['surface-light'] === true;
+  if (surfaceLight && values.auto)
+    throw new CliError("--surface-light: applies to the recording's own patches, not to --auto", EXIT.usage);
+  if (surfaceLight && (manifest.planes ?? []).length === 0)
+    throw new CliError(
+      '--surface-light: the recording has no planes (format version 3) and no --planes was given: there are no surfaces to take the light of',
+      EXIT.usage,
+    );
+  if (surfaceLight && groundAlbedo === null)
+    throw new CliError(
+      "--surface-light: needs --ground-albedo (the patches reflect ρ_g times the surfaces' light)",
+      EXIT.usage,
+    );
   // Where V_s came from is said when there is a choice (planes, or a source asked for); a
   // recording with neither keeps stderr for problems.
   let describedSkyVisibility = manifest.planes === undefined && values['sky-visibility-from'] === undefined;
@@ -314,12 +331,25 @@ export async function runRecordingEstimate(
       pairs = pairMeasurements(samples);
     }
     const usable = auto?.pairs ?? pairs.flatMap((p) => (p.measurement ? [p.measurement] : []));
-    const estimate = estimateDaylight({
+    const input = {
       pairs: withGroundAlbedo(usable, groundAlbedo),
       sunDirectionWorld: sun,
       frameMeanLuminance: meanRelativeLuminance(image),
       ...scale,
-    });
+    };
+    // --surface-light: the planes' light taken off the patches (faces measured in the frame
+    // where it shows them, else modelled from the estimate: src/estimate/occluderBounce.ts).
+    const estimate = surfaceLight
+      ? estimateDaylightWithSurfaces(
+          input,
+          pairSurfacesOfFrame(
+            image,
+            manifest,
+            index,
+            pairs.filter((p) => p.measurement !== null),
+          ),
+        ).estimate
+      : estimateDaylight(input);
     // The estimator only sees measurable pairs; say why the others were not.
     const unavailable = auto
       ? auto.unavailable

@@ -40,7 +40,9 @@ import type { Vec3 } from '../math/vec3.js';
  * camera-linear radiance units (the ground reflects ρ_g times this). PairInput.occluderRadiance.
  */
 export interface OccluderRadiance {
+  /** Σ F_i·L_i over the surfaces the lit patch sees. */
   lit: Readonly<Rgb>;
+  /** Σ F'_i·L'_i over the surfaces the shadow patch sees. */
   shadow: Readonly<Rgb>;
 }
 

@@ -90,8 +90,10 @@ export interface AugmentArgs {
   focalYPx: number;
   object: PageObject;
   render: PageRender;
-  /** The catcher's `occluderIrradiance` (the real surfaces' light), for rows that give it. */
+  /** The catcher's `occluderIrradiance` (the real surfaces' light), for rows that give it … */
   occluderIrradiance?: Rgb;
+  /** … and its `skyVisibilityBefore`: the sky those surfaces leave where the object stands. */
+  catcherSkyVisibility?: number;
   /** E⊥sun, E⊥sky (camera-linear) and ŝ (world). */
   daylight: {
     sunIrradiance: Rgb;
@@ -178,6 +180,7 @@ function renderLumbra(
     size: CATCHER_SIZE_M,
     ...(options.casterBounce ? { casterAlbedo: o.albedo.map((a) => a * (1 - o.metalness)) } : {}),
     ...(args.occluderIrradiance ? { occluderIrradiance: args.occluderIrradiance } : {}),
+    ...(args.catcherSkyVisibility !== undefined ? { skyVisibilityBefore: args.catcherSkyVisibility } : {}),
     ...options.catcher,
   });
   const mesh = objectMesh(args.object);

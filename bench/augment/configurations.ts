@@ -186,7 +186,7 @@ export const CONFIGURATIONS: readonly AugmentConfiguration[] = [
   {
     id: 'ground-albedo-bounce-environment-caster-surfaces',
     label:
-      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + the planes' light (`occluderRadiance` off the patches, the catcher's `occluderIrradiance`; faces measured in the frame where shown, else modelled with albedo 0.35)",
+      "lumbra + `groundAlbedo` known + `groundBounce` + `DaylightEnvironment` + `casterAlbedo` + the planes' light (`occluderRadiance` off the patches, the catcher's `occluderIrradiance` and `skyVisibilityBefore` at the object; faces measured in the frame where shown, else modelled with albedo 0.35)",
     estimate: { groundAlbedo: groundAlbedoKnown },
     render: { kind: 'lumbra', rig: { groundBounce: true }, environment: {}, casterBounce: true },
     surfaces: { estimate: true, catcher: true, measure: true },

@@ -28,6 +28,8 @@ export interface Light {
   groundShadow: Rgb;
   /** The catcher's E_occ at the object's foot (rows with `surfaces.catcher`). */
   occluderIrradiance?: Rgb;
+  /** … and V*_s there, 1 − the planes' share of the hemisphere (the sky they replace). */
+  occluderSkyVisibility?: number;
   /** Estimates the surfaces' fixed point took (rows with `surfaces.estimate`). */
   surfaceIterations?: number;
 }
@@ -52,9 +54,10 @@ function occluderIrradianceAt(
   estimate: DaylightEstimate,
   measure: boolean,
   albedo: number | undefined,
-): Rgb {
+): { irradiance: Rgb; skyVisibility: number } {
   const polygons = manifestPolygons(context.manifest);
-  const seen = occluderFormFactors(context.objectFootWorld, [0, 1, 0], polygons).occluders;
+  const found = occluderFormFactors(context.objectFootWorld, [0, 1, 0], polygons);
+  const seen = found.occluders;
   const radianceOf = frameFaceRadiance(context.image, context.manifest, context.frameIndex, { measure });
   const out: Rgb = [0, 0, 0];
   const modelled: Rgb = [0, 0, 0];
@@ -64,7 +67,7 @@ function occluderIrradianceAt(
       modelledSurfaceRadiance(estimate, o.seenSideNormalWorld, albedo ?? DEFAULT_SURFACE_ALBEDO, modelled);
     for (let c = 0; c < 3; c++) out[c]! += Math.PI * o.formFactor * l[c]!;
   }
-  return out;
+  return { irradiance: out, skyVisibility: Math.max(0, 1 - found.blocked) };
 }
 export function lightOf(
   config: AugmentConfiguration,
@@ -120,6 +123,10 @@ export function lightOf(
     estimate = solved.estimate;
     iterations = solved.iterations;
   } else estimate = estimateDaylight(input);
+  const occluder =
+    surfaces?.catcher && context && estimate.hasEstimate
+      ? occluderIrradianceAt(context, estimate, surfaces.measure, surfaceAlbedo)
+      : null;
   const ground = {
     groundLit: [...estimate.groundRadianceLit] as Rgb,
     groundShadow: [...estimate.groundRadianceShadow] as Rgb,
@@ -130,10 +137,10 @@ export function lightOf(
     sky: [...estimate.skyIrradiance] as Rgb,
     status: estimate.status,
     ...ground,
-    ...(surfaces?.catcher &&
-      context && {
-        occluderIrradiance: occluderIrradianceAt(context, estimate, surfaces.measure, surfaceAlbedo),
-      }),
+    ...(occluder && {
+      occluderIrradiance: occluder.irradiance,
+      occluderSkyVisibility: occluder.skyVisibility,
+    }),
     ...(iterations !== undefined && { surfaceIterations: iterations }),
   };
 }

@@ -185,7 +185,10 @@ async function main(): Promise<void> {
                     focalYPx: frame.camera.intrinsics.fy,
                     object: pageObject,
                     render: config.render,
-                    ...(daylight.occluderIrradiance && { occluderIrradiance: daylight.occluderIrradiance }),
+                    ...(daylight.occluderIrradiance && {
+                      occluderIrradiance: daylight.occluderIrradiance,
+                      catcherSkyVisibility: daylight.occluderSkyVisibility!,
+                    }),
                     daylight: {
                       sunIrradiance: daylight.sun,
                       skyIrradiance: daylight.sky,

@@ -35,6 +35,7 @@ import { CLIP_THRESHOLD_LINEAR_FROM_SRGB, SRGB8_TO_LINEAR } from '../../src/radi
 import type { RecordingCamera, RecordingPatch } from '../../src/recording/manifest.js';
 import { projectPatch } from '../../src/recording/projection.js';
 import type { BenchMode, SourceKind } from './samplingKinds.js';
+import { stageCosts } from './stageCosts.js';
 
 export type { BenchMode, SourceKind } from './samplingKinds.js';
 
@@ -580,3 +581,4 @@ async function countGlCalls(
   }
 }
 (w.scenarios as Record<string, unknown>).countGlCalls = countGlCalls;
+(w.scenarios as Record<string, unknown>).stageCosts = stageCosts;

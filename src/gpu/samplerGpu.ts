@@ -306,8 +306,13 @@ export class SamplerGpu {
     gl.pixelStorei(gl.UNPACK_ROW_LENGTH, 0);
     gl.pixelStorei(gl.UNPACK_SKIP_ROWS, 0);
     gl.pixelStorei(gl.UNPACK_SKIP_PIXELS, 0);
+    // Only the texels in use: the texels past them are never read this frame (a patch's spans
+    // are found through its layout texel). One row of ~300 texels for two discs instead of
+    // 1024 (16 kB through the command buffer's transfer memory): 50 → 33 µs of main thread a
+    // frame (bench/sampling-stages.ts, gl:uploadParams and gl:uploadParamsUsed, load 11).
     const rows = Math.ceil(texels / PARAM_TEXTURE_WIDTH);
-    gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, PARAM_TEXTURE_WIDTH, rows, gl.RGBA, gl.FLOAT, this.paramData, 0);
+    const width = rows === 1 ? texels : PARAM_TEXTURE_WIDTH;
+    gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, rows, gl.RGBA, gl.FLOAT, this.paramData, 0);
   }
 
   private draw(program: ShaderProgram, target: RenderTarget, width: number, height: number): void {

@@ -15,6 +15,7 @@ import { describe, expect, it } from 'vitest';
 import { readFrameImage, readRecording } from '../../src/node/recordingFiles.js';
 import { frameTimeMs } from '../../src/recording/manifest.js';
 import { recordingSunDirectionWorld } from '../../src/recording/frameSun.js';
+import { patchSkyVisibilityFromPlanes } from '../../src/recording/patchSkyVisibility.js';
 
 const FIXTURES = 'test/fixtures/scenes';
 const SAMPLE = 'examples/sample-recording';
@@ -81,5 +82,22 @@ describe('the bundled sample recording', () => {
     expect(cover[0]).toBe(0);
     expect(Math.max(...cover)).toBe(1);
     expect(cover.at(-1)).toBe(0);
+  });
+
+  it("carries its courtyard's walls and boxes as planes that give each patch the renderer's V", () => {
+    // Version 3: the generator's boxes as faces (lumbra_scenes.planes), what the app's Auto and
+    // `estimate --recording --auto` use. They must be the rendered geometry: V from them in
+    // closed form (src/geometry/planeSkyVisibility.ts) against Mitsuba's ray-traced V that each
+    // patch carries (2048 rays × 256 points). Tolerance 0.01 (measured ≤ 0.005): the person and the lamp post are
+    // cylinders and spheres, not planes, and the ray-traced V has ~0.005 Monte Carlo noise.
+    const { manifest } = readRecording(SAMPLE);
+    expect(manifest.version).toBe(3);
+    const planes = manifest.planes ?? [];
+    expect(planes.length).toBeGreaterThan(0);
+    for (const patch of manifest.patches) {
+      const fromPlanes = patchSkyVisibilityFromPlanes(patch.shape, manifest.ground_plane.normal, planes);
+      expect(fromPlanes.skippedPlanes, patch.id).toEqual([]);
+      expect(Math.abs(fromPlanes.skyVisibility - patch.sky_visibility!), patch.id).toBeLessThan(0.01);
+    }
   });
 });

@@ -33,6 +33,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--frames", type=int, default=None, help="fewer frames, for a preview")
     p.add_argument("--spp-sun", type=int, default=16)
     p.add_argument("--spp-sky", type=int, default=64)
+    p.add_argument("--planes-only", action="store_true", help="only give an already rendered sample its planes (version 3); no rendering")
     p = sub.add_parser("fixtures", help="the small still scenes under test/fixtures/scenes")
     p.add_argument("--out", type=Path, required=True)
     p = sub.add_parser("still", help="one still scene through the default and the exact camera")
@@ -46,7 +47,9 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     command = "python -m lumbra_scenes " + " ".join(shlex.quote(a) for a in argv)
 
-    if args.command == "sample":
+    if args.command == "sample" and args.planes_only:
+        sample.add_planes(args.out, seed=args.seed)
+    elif args.command == "sample":
         sample.generate(args.out, seed=args.seed, spp_sun=args.spp_sun, spp_sky=args.spp_sky, n_frames=args.frames, command=command)
     elif args.command == "fixtures":
         fixtures.generate(args.out, command=command)

@@ -12,6 +12,7 @@ The sun is rendered at the pass's middle instant; lumbra's SPA moves it by under
 """
 from __future__ import annotations
 
+import json
 import sys
 import time as clock
 from datetime import datetime, timedelta, timezone
@@ -24,6 +25,7 @@ from .camera import RECORDED, CameraPipeline, FrameLight
 from .geometry import Intrinsics, Site, patches_in_view, horizon_out_of_view
 from .handheld import FRAME_RATE_HZ, handheld_poses
 from .layouts import check_layout, courtyard, Layout
+from .planes import scene_planes
 from .recording import FrameRecord, ground_truth, manifest, patch_json, write_manifest
 from .render import Renderer, disc_points
 from .sun import iso_utc, sun_positions
@@ -40,8 +42,7 @@ def generate(out_dir: Path, seed: int = 20260621, spp_sun: int = 16, spp_sky: in
     n = n_frames if n_frames is not None else int(round(DURATION_S * FRAME_RATE_HZ))
     times = [START + timedelta(seconds=i / FRAME_RATE_HZ) for i in range(n)]
     positions = sun_positions(SITE, times)
-    mid = sun_positions(SITE, [START + timedelta(seconds=(n - 1) / FRAME_RATE_HZ / 2)])[0]
-    spec, points = courtyard(np.asarray(mid["direction_world"]), seed=seed % 1000)
+    mid, spec, points = _courtyard(seed, n)
     renderer = Renderer(spec)
     look = points["look_at"]
     poses = handheld_poses(n, eye_start=look + [0.55, 1.45, -2.9], eye_end=look + [-0.5, 1.5, -2.8], target_start=look + [0.12, 0, 0.05], target_end=look + [-0.1, 0, -0.05], seed=seed)
@@ -80,5 +81,24 @@ def generate(out_dir: Path, seed: int = 20260621, spp_sun: int = 16, spp_sky: in
         "virtual object. Ground truth per frame in the frame's own linear units."
     )
     app = {"name": "lumbra-scenes", "version": "1", "renderer": "Mitsuba 3.9.1 llvm_ad_rgb", "seed": seed, "command": command, "virtual_object_world": str(np.round(points["virtual_object"], 3).tolist())}
-    write_manifest(out_dir, manifest(SITE, patches, frames, description, app))
+    write_manifest(out_dir, manifest(SITE, patches, frames, description, app, planes=scene_planes(spec)))
+    return out_dir
+
+
+def _courtyard(seed: int, n: int):
+    """The pass's middle sun position, and the courtyard built for that sun (scene, named points)."""
+    mid = sun_positions(SITE, [START + timedelta(seconds=(n - 1) / FRAME_RATE_HZ / 2)])[0]
+    spec, points = courtyard(np.asarray(mid["direction_world"]), seed=seed % 1000)
+    return mid, spec, points
+
+
+def add_planes(out_dir: Path, seed: int = 20260621) -> Path:
+    """Give an already rendered sample its courtyard's boxes as `planes` (version 3) without
+    rendering again: the frames do not depend on the planes, so the result is what `generate`
+    writes. The sample was rendered before version 3 existed; this upgrades it in seconds."""
+    doc = json.loads((out_dir / "recording.json").read_text())
+    _, spec, _ = _courtyard(seed, len(doc["frames"]))
+    doc["version"] = 3
+    doc["planes"] = scene_planes(spec)
+    write_manifest(out_dir, doc)
     return out_dir

@@ -5,15 +5,13 @@
  * they are outlined, one is tapped away where there are several, **Accept** makes the rest world
  * patches, and playback then runs every frame to the end on them alone.
  *
- * Tolerances: those of test/app/playback/demoPlayback.test.ts (which says why), with one change
- * the physics forces. The recording's patches carry their ray-traced sky visibility V; automatic
- * pairs cannot know it and take V = 1 (as AR does, test/app/xr/xrMode.test.ts), so by Eq. 6–7 the
- * app estimates E_sky' = V_s·E_sky and E_sun' = E_sun + (V_l − V_s)·E_sky/(n·ŝ). The predicted
- * ratio E_sun'/E_sky' uses the V of the recording's paving pair (V_l 0.618, V_s 0.585: the same
- * courtyard floor, the same south wall's shadow); the automatic regions lie elsewhere on that floor,
- * where V differs by a few hundredths (each 0.01 of V_s moves the ratio by ~1.7 %), yet the ratio
- * is held to the tapped test's 15 % (measured 12.6 %); the chromaticity (V cancels in it) within 3° of the truth
- * as there; the sky's scale (ρ̄'s factor) after dividing out V_s, since the estimate is V_s·E_sky.
+ * Tolerances: those of test/app/playback/demoPlayback.test.ts (which says why). The sample is a
+ * version 3 recording: its courtyard's walls and boxes are `planes` (the generator's geometry,
+ * test/groundtruth/recordings.test.ts checks they give each tapped patch the renderer's V within
+ * 0.01), so each accepted pair's world patches carry V_s from them (app/src/auto/autoPatches.ts)
+ * and the estimate is held to the renderer's own E⊥sun/E⊥sky: the ratio within the tapped
+ * test's 15 %, the chromaticity within 3°, and the sky's scale (ρ̄'s factor, Eq. 10) steady
+ * within 15 % from frame to frame. No V of the recording's tapped patches enters.
  * A pair can leave the view on the handheld pass; then Auto proposes again by itself,
  * and the filter restarts, so 90 % of the clear and covered frames (not all) must have an estimate.
  */
@@ -126,8 +124,6 @@ describe('Auto in playback on the bundled sample', () => {
     );
     const auto = await readAuto(page);
     const t0 = frameTimeMs(manifest.frames[0]!);
-    const vLit = 0.618107; // the recording's paving pair (patches[].sky_visibility)
-    const vShadow = 0.585087;
     let worstRatio = 0;
     let worstChroma = 0;
     const skyFactors: number[] = [];
@@ -152,10 +148,8 @@ describe('Auto in playback on the bundled sample', () => {
         continue;
       }
       clear++;
-      const ns = Math.cos(((frame.ground_truth!.sun_apparent_zenith_deg as number) * Math.PI) / 180);
       for (let c = 0; c < 3; c++) {
-        const sky = truth.skyIrradiance[c]!;
-        const predicted = (truth.sunIrradiance[c]! + ((vLit - vShadow) * sky) / ns) / (vShadow * sky); // Eq. 6–7, V = 1 assumed
+        const predicted = truth.sunIrradiance[c]! / truth.skyIrradiance[c]!;
         worstRatio = Math.max(
           worstRatio,
           Math.abs(e.sunIrradiance[c]! / e.skyIrradiance[c]! / predicted - 1),
@@ -166,13 +160,12 @@ describe('Auto in playback on the bundled sample', () => {
         angleDeg(e.sunIrradiance, truth.sunIrradiance),
         angleDeg(e.skyIrradiance, truth.skyIrradiance),
       );
-      // With V = 1 assumed the sky estimate is V_s·E_sky (above): ρ̄'s factor alone once V_s is divided out.
-      skyFactors.push(luminance(e.skyIrradiance) / (vShadow * luminance(truth.skyIrradiance)));
+      skyFactors.push(luminance(e.skyIrradiance) / luminance(truth.skyIrradiance));
     }
     const factor = [...skyFactors].sort((a, b) => a - b)[skyFactors.length >> 1]!;
     const worstFactor = Math.max(...skyFactors.map((f) => Math.abs(f / factor - 1)));
     console.log(
-      `Auto on the sample: ${withEstimate} of ${wanted} clear/covered frames estimated (${clear} clear, ${covered} covered); ${auto.proposalCount} proposals (${auto.reproposalCount} by Auto itself); worst sun/sky ratio error ${(100 * worstRatio).toFixed(1)} % (against V-corrected truth), chromaticity ${worstChroma.toFixed(2)}°, sky scale ${factor.toFixed(3)}, worst frame ${(100 * worstFactor).toFixed(1)} % off it`,
+      `Auto on the sample: ${withEstimate} of ${wanted} clear/covered frames estimated (${clear} clear, ${covered} covered); ${auto.proposalCount} proposals (${auto.reproposalCount} by Auto itself); worst sun/sky ratio error ${(100 * worstRatio).toFixed(1)} % (against the renderer's truth, V from the planes), chromaticity ${worstChroma.toFixed(2)}°, sky scale ${factor.toFixed(3)}, worst frame ${(100 * worstFactor).toFixed(1)} % off it`,
     );
     expect(withEstimate).toBeGreaterThanOrEqual(0.9 * wanted);
     expect(clear).toBeGreaterThan(100);

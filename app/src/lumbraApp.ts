@@ -47,6 +47,11 @@ export class LumbraApp implements AppContext {
   private mode: AppMode | null = null;
   private readonly estimateEvent = new Event('estimate');
   private objectPresent = true;
+  /**
+   * Whether the rig has had a light to draw with. Before the first estimate the rig holds no light
+   * and would draw the object black (daylightRig.ts): it is not shown until then (the HUD says why).
+   */
+  private lightMeasured = false;
   private frameWidth = 0;
   private frameHeight = 0;
   private readonly uploader: FrameUploader;
@@ -57,6 +62,7 @@ export class LumbraApp implements AppContext {
     private readonly options: LumbraAppOptions,
   ) {
     this.view = new AugmentedView(canvas, { skyLightCount: options.skyLightCount });
+    this.view.object.visible = false; // until the first estimate (lightMeasured)
     this.pipeline = new DaylightPipeline({
       gl: this.view.gl,
       patches: [],
@@ -164,6 +170,10 @@ export class LumbraApp implements AppContext {
       if (filtered.hasEstimate) markStartup('first-estimate');
     }
     view.rig.setDaylight(filtered);
+    if (filtered.hasEstimate && !this.lightMeasured) {
+      this.lightMeasured = true;
+      this.showObject();
+    }
     // The patches' radiance, for the rig's bounce light (when its groundBounce option is on): the
     // filter passes irradiances only.
     const raw = event.estimate;
@@ -224,8 +234,7 @@ export class LumbraApp implements AppContext {
       setObjectDrawn: (drawn: boolean) => this.view.object.setDrawn(drawn),
       setObjectPresent: (present: boolean) => {
         this.objectPresent = present;
-        this.view.object.visible = present;
-        this.view.rig.invalidateShadows();
+        this.showObject();
       },
       placeObject: (pointWorld: Vec3) => this.view.placeObject(pointWorld),
       xr: null,
@@ -246,6 +255,12 @@ export class LumbraApp implements AppContext {
         };
       },
     };
+  }
+
+  /** The object is drawn (and casts) when the page wants it and the light has been measured. */
+  private showObject(): void {
+    this.view.object.visible = this.objectPresent && this.lightMeasured;
+    this.view.rig.invalidateShadows();
   }
 
   get isObjectPresent(): boolean {

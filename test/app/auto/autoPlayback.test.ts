@@ -21,7 +21,9 @@ import { frameTimeMs, type RecordingManifest } from '../../../src/index.js';
 import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
 import {
   APP_VIEWPORT,
+  animationFrames,
   appPath,
+  canvasPixels,
   collectedEstimates,
   collectEstimates,
   readEstimate,
@@ -62,6 +64,24 @@ describe('Auto in playback on the bundled sample', () => {
 
   afterAll(async () => harness?.close());
 
+  /** Pixels of the paused view (sRGB codes, any channel by more than 2) that taking the object away changes. */
+  async function objectPixelsChanged(): Promise<number> {
+    await animationFrames(page, 16); // results in flight land, the shadow maps settle
+    const present = await canvasPixels(page);
+    await page.evaluate(() => window.lumbra!.setObjectPresent(false));
+    await animationFrames(page, 16);
+    const absent = await canvasPixels(page);
+    await page.evaluate(() => window.lumbra!.setObjectPresent(true));
+    let changed = 0;
+    for (let i = 0; i < present.data.length; i += 4)
+      for (let c = 0; c < 3; c++)
+        if (Math.abs(present.data[i + c]! - absent.data[i + c]!) > 2) {
+          changed++;
+          break;
+        }
+    return changed;
+  }
+
   it('proposes, outlines, takes one away, accepts, and estimates within tolerance of the truth', async () => {
     await waitForApi(page, "api.mode === 'playback' && api.frame >= 0");
     await page.evaluate((f) => {
@@ -71,6 +91,10 @@ describe('Auto in playback on the bundled sample', () => {
     await waitForApi(page, `api.frame === ${START_FRAME}`);
     // Without the recording's patches there is nothing to measure.
     expect((await readEstimate(page)).hasEstimate).toBe(false);
+    // Nor is the object drawn: with no light measured yet it would be black (the rig's light before
+    // an estimate). The paused frame looks the same with the object present and taken away.
+    const beforeLight = await objectPixelsChanged();
+    expect(beforeLight, 'pixels the object changes before any estimate').toBe(0);
     expect(await page.locator('#auto').isVisible()).toBe(true);
 
     await page.locator('#auto').click();
@@ -119,6 +143,12 @@ describe('Auto in playback on the bundled sample', () => {
     const last = manifest.frames.length - 1;
     await waitForApi(page, `window.__estimates.some((e) => e.frame === ${last})`, 200_000);
     await page.evaluate(() => window.lumbra!.pause());
+    // With the light measured the object is drawn (the same comparison now finds it).
+    const afterLight = await objectPixelsChanged();
+    console.log(
+      `Auto on the sample: the object changes ${beforeLight} pixels before the first estimate, ${afterLight} after`,
+    );
+    expect(afterLight).toBeGreaterThan(500);
     const estimates = (await collectedEstimates(page)).filter(
       (e) => e.groundTruth !== null && e.frame >= START_FRAME,
     );

@@ -48,10 +48,11 @@ export class LumbraApp implements AppContext {
   private readonly estimateEvent = new Event('estimate');
   private objectPresent = true;
   /**
-   * Whether the rig has had a light to draw with. Before the first estimate the rig holds no light
-   * and would draw the object black (daylightRig.ts): it is not shown until then (the HUD says why).
+   * Whether the rig has a light to draw with. Before the first estimate (or, in AR without camera
+   * pixels, the browser's light) it holds none and would draw the object black (daylightRig.ts):
+   * the object is not shown until then (the HUD says why).
    */
-  private lightMeasured = false;
+  private rigLit = false;
   private frameWidth = 0;
   private frameHeight = 0;
   private readonly uploader: FrameUploader;
@@ -62,7 +63,7 @@ export class LumbraApp implements AppContext {
     private readonly options: LumbraAppOptions,
   ) {
     this.view = new AugmentedView(canvas, { skyLightCount: options.skyLightCount });
-    this.view.object.visible = false; // until the first estimate (lightMeasured)
+    this.view.object.visible = false; // until the rig has a light (rigLit)
     this.pipeline = new DaylightPipeline({
       gl: this.view.gl,
       patches: [],
@@ -170,10 +171,6 @@ export class LumbraApp implements AppContext {
       if (filtered.hasEstimate) markStartup('first-estimate');
     }
     view.rig.setDaylight(filtered);
-    if (filtered.hasEstimate && !this.lightMeasured) {
-      this.lightMeasured = true;
-      this.showObject();
-    }
     // The patches' radiance, for the rig's bounce light (when its groundBounce option is on): the
     // filter passes irradiances only.
     const raw = event.estimate;
@@ -205,6 +202,11 @@ export class LumbraApp implements AppContext {
       this.renderer.setRenderTarget(target);
     }
     view.patchLabels.update(pipeline.sampler.patches);
+    const lit = view.rig.sunIrradiance.lengthSq() + view.rig.skyIrradiance.lengthSq() > 0;
+    if (lit !== this.rigLit) {
+      this.rigLit = lit;
+      this.showObject();
+    }
     const drawn = view.render();
     if (drawn && api.frame >= 0 && !startupMarked('first-render')) markStartup('first-render');
     api.fps = hud.framesPerSecond;
@@ -257,9 +259,9 @@ export class LumbraApp implements AppContext {
     };
   }
 
-  /** The object is drawn (and casts) when the page wants it and the light has been measured. */
+  /** The object is drawn (and casts) when the page wants it and the rig has a light. */
   private showObject(): void {
-    this.view.object.visible = this.objectPresent && this.lightMeasured;
+    this.view.object.visible = this.objectPresent && this.rigLit;
     this.view.rig.invalidateShadows();
   }
 

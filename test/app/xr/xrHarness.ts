@@ -36,7 +36,10 @@ export async function enterXr(
   page: Page,
   xrReady = "api.mode === 'xr' && api.xr?.groundFound === true",
 ): Promise<{ geometries: number; textures: number }> {
-  await waitForApi(page, "api.mode === 'playback' && api.frame > 3", 120_000);
+  // After the first estimate: the object is drawn from then on, so its geometries are on the GPU
+  // in `before` as they are after the session.
+  await waitForApi(page, "api.mode === 'playback' && api.frame > 3 && api.estimate.hasEstimate", 120_000);
+  await animationFrames(page, 2);
   const before = await page.evaluate(() => window.lumbra!.stats());
   await expect.poll(() => page.locator('#mode-xr').isVisible(), { timeout: 30_000 }).toBe(true);
   await page.click('#mode-xr');

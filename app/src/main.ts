@@ -22,7 +22,6 @@ import { CameraMode } from './camera/cameraMode.js';
 import { LumbraApp } from './lumbraApp.js';
 import { hideMessage, showMessage } from './view/messageBox.js';
 import { PlaybackMode } from './playback/playbackMode.js';
-import { prestartFrameDecoder } from './playback/frameDecoder.js';
 import { RecordControl } from './record/recordControl.js';
 import type { PlaybackPace } from './playback/playbackClock.js';
 import {
@@ -211,8 +210,6 @@ async function main(): Promise<void> {
   const canvas = byId<HTMLCanvasElement>('view');
   if (typeof WebGL2RenderingContext === 'undefined')
     throw new Error('this browser has no WebGL2, which lumbra needs');
-  // Playback's frame decoder starts first, ahead of the app's GPU work (frameDecoder.ts).
-  if (params.get('mode') !== 'camera') prestartFrameDecoder();
   // A recording on this site is fetched while the app starts (its shaders compile meanwhile);
   // one on another site waits for the person's yes (playUrlRecording).
   const recordingUrl = params.get('recording') ?? SAMPLE_RECORDING_URL;

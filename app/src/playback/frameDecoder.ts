@@ -50,22 +50,3 @@ export class FrameDecoder {
     this.waiting.clear();
   }
 }
-
-let prestarted: FrameDecoder | null = null;
-
-/**
- * Starts a decoder now, for the next `takeFrameDecoder`: the page calls it first thing when it will
- * play a recording, so that the worker's start — its module, and the 2D canvas whose first use in
- * a worker makes a GPU context, a round trip that waited 0.6 s behind the shader compiles when it
- * came with the first frame (bench/sampling-startup.bench.ts --trace) — overlaps the app's own.
- */
-export function prestartFrameDecoder(): void {
-  prestarted ??= new FrameDecoder();
-}
-
-/** The prestarted decoder (once), or a new one. The caller owns it (dispose). */
-export function takeFrameDecoder(): FrameDecoder {
-  const decoder = prestarted ?? new FrameDecoder();
-  prestarted = null;
-  return decoder;
-}

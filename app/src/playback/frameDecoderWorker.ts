@@ -14,13 +14,8 @@ const worker = self as unknown as {
   onmessage: ((event: MessageEvent<DecodeRequest>) => void) | null;
 };
 
-// Made at once, not with the first frame: a worker's first canvas makes its GPU context, a
-// round trip to the GPU process that waits behind whatever it is busy with (frameDecoder.ts).
-let canvas: OffscreenCanvas | null = new OffscreenCanvas(1, 1);
-let context: OffscreenCanvasRenderingContext2D | null = canvas.getContext('2d', {
-  willReadFrequently: true,
-  alpha: true,
-});
+let canvas: OffscreenCanvas | null = null;
+let context: OffscreenCanvasRenderingContext2D | null = null;
 
 async function decode(request: DecodeRequest): Promise<DecodeReply> {
   const bitmap = await createImageBitmap(request.blob, {

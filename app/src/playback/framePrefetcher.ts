@@ -10,7 +10,7 @@
  * the file's own sRGB codes. A video-file recording's frames come as ImageBitmaps from one
  * `<video>` seeked frame by frame (videoFrames.ts), made when the first frame is asked for.
  */
-import { takeFrameDecoder, type DecodedFrame, type FrameDecoder } from './frameDecoder.js';
+import { FrameDecoder, type DecodedFrame } from './frameDecoder.js';
 import type { RecordingSource } from './recordingSource.js';
 import { VideoFrames } from './videoFrames.js';
 import { markStartup } from '../startupMarks.js';
@@ -86,7 +86,7 @@ export class FramePrefetcher {
     const { manifest } = this.source;
     const timeS = manifest.frames[index]!.video_time_s;
     if (manifest.video === undefined || timeS === undefined) {
-      const decoder = (this.decoder ??= takeFrameDecoder());
+      const decoder = (this.decoder ??= new FrameDecoder());
       return this.source.frameBlob(index).then((blob) => decoder.decode(blob));
     }
     this.video ??= this.source.videoBlob().then((blob) => {

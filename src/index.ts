@@ -232,7 +232,14 @@ export { proposePairs } from './pairs/proposePairs.js';
 export {
   proposalPairInput,
   proposalsPairInputs,
+  proposalsTextureVariances,
   regionFullResolutionIndices,
   type PairInputOptions,
 } from './pairs/pairInputs.js';
+export {
+  correlatedTextureVariance,
+  textureScalingExponent,
+  WHITE_TEXTURE_EXPONENT,
+} from './estimate/textureVariance.js';
+export { blockVarianceProfile, type BlockVarianceProfile } from './radiometry/blockVariance.js';
 export { regionSkyVisibility, type RegionSkyVisibility } from './pairs/regionSkyVisibility.js';

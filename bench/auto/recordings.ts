@@ -13,6 +13,9 @@
  * each region V = regionSkyVisibility over its ground ("auto, V from planes"), next to the tapped
  * patches with V from the same planes (how far the planes alone are from the ray-traced V).
  *
+ * Each "auto, V from planes" figure is also scored with each fusion variant (fusionVariants.ts:
+ * with and without the regions' correlated texture variance and the proposals' confidence).
+ *
  * The planes: the committed stills and the sample were written before recording version 3, so
  * their generator's boxes (and the slope still's bank) come from bench/auto/planes/<name>.json
  * (bench/auto/scene_planes.py, the generator's own geometry); the canopies' legs and the
@@ -32,13 +35,19 @@ import type { Rgb } from '../../src/radiometry/rgb.js';
 import { pairMeasurements, samplePatches } from '../../src/recording/patchSamples.js';
 import type { Vec3 } from '../../src/math/vec3.js';
 import type { PairProposals } from '../../src/pairs/proposal.js';
+import { FUSION_VARIANTS, fusionVariant, type FusionVariant } from './fusionVariants.js';
 
-/** The generator's shadow mask of a frame (shadow_masks.py): 255 shadowed ground, 0 lit ground, 128 not ground. */
-function truthMask(name: string, frame: number): Uint8Array | null {
-  const file = new URL(
-    `masks/${name === 'sample' ? `sample-${String(frame).padStart(4, '0')}` : name}.png`,
-    import.meta.url,
-  ).pathname;
+/**
+ * The generator's shadow mask of a frame (shadow_masks.py): 255 shadowed ground, 0 lit ground, 128
+ * not ground. `maskFile`: a still's own (the held-out stills carry theirs, mask.png).
+ */
+function truthMask(name: string, frame: number, maskFile?: string): Uint8Array | null {
+  const file =
+    maskFile ??
+    new URL(
+      `masks/${name === 'sample' ? `sample-${String(frame).padStart(4, '0')}` : name}.png`,
+      import.meta.url,
+    ).pathname;
   if (!existsSync(file)) return null;
   const png = pngjs.PNG.sync.read(readFileSync(file));
   return Uint8Array.from({ length: png.width * png.height }, (_, p) => png.data[p * 4]!);
@@ -80,6 +89,8 @@ export interface FrameScore {
   autoVPlanes: number | null;
   /** The same from the best proposal alone. */
   autoVPlanesBest: number | null;
+  /** autoVPlanes with each fusion variant (fusionVariants.ts: which weighting terms enter). */
+  autoVPlanesByFusion: Record<FusionVariant, number | null>;
   autoPlanesStatus: string;
   /** Per proposal with planes: its regions' V (lit, shadow). */
   autoPlanesV: [number, number][];
@@ -106,7 +117,12 @@ function ratioError(pairs: PairInput[], sun: Vec3, luminance: number, truth: Rgb
   return Math.max(...[0, 1, 2].map((c) => Math.abs(e.sunToSkyRatio[c]! / truth[c]! - 1)));
 }
 
-export async function scoreRecording(dir: string, name: string, frameStep = 1): Promise<FrameScore[]> {
+export async function scoreRecording(
+  dir: string,
+  name: string,
+  frameStep = 1,
+  maskFile?: string,
+): Promise<FrameScore[]> {
   const recording = readRecording(dir);
   const { manifest } = recording;
   const planes = manifest.planes ?? scenePlanes(name);
@@ -151,7 +167,7 @@ export async function scoreRecording(dir: string, name: string, frameStep = 1): 
         )
       : [];
     const cloud = typeof truth.cloud_cover === 'number' ? truth.cloud_cover : 0;
-    const mask = cloud === 0 ? truthMask(name, index) : null;
+    const mask = cloud === 0 ? truthMask(name, index, maskFile) : null;
     const scores = mask ? maskScores(proposals, mask) : null;
     const scoresPlanes = mask && planesAuto ? maskScores(planesAuto.result, mask) : null;
     out.push({
@@ -169,6 +185,12 @@ export async function scoreRecording(dir: string, name: string, frameStep = 1): 
       autoVPlanesBest: planesAuto
         ? ratioError(planesAuto.pairs.slice(0, 1), sun, luminance, trueRatio)
         : null,
+      autoVPlanesByFusion: Object.fromEntries(
+        FUSION_VARIANTS.map((v) => [
+          v,
+          planesAuto ? ratioError(fusionVariant(planesAuto.pairs, v), sun, luminance, trueRatio) : null,
+        ]),
+      ) as Record<FusionVariant, number | null>,
       autoPlanesStatus: planesAuto?.result.status ?? '—',
       autoPlanesV: planesAuto?.skyVisibility.map((v) => [v.lit.skyVisibility, v.shadow.skyVisibility]) ?? [],
       proposeMs,

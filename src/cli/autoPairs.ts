@@ -10,6 +10,7 @@ import type { Vec3 } from '../math/vec3.js';
 import type { LinearImage } from '../radiometry/linearImage.js';
 import { patchStatistics, type PatchStatistics, type PixelRect } from '../radiometry/patchStatistics.js';
 import {
+  proposalsTextureVariances,
   proposePairs,
   regionFullResolutionIndices,
   type GroundView,
@@ -48,15 +49,22 @@ export function autoPairs(
     rect: region.boundingBoxPx,
     stats: patchStatistics(image, regionFullResolutionIndices(region, result.analysis)),
   });
-  const pairs = result.proposals.map((p): MeasuredPair => {
+  // As proposalsPairInputs (src/pairs/pairInputs.ts): the confidence and the regions' texture
+  // correlated over their pixels enter the fusion's weights.
+  const texture = proposalsTextureVariances(result, image);
+  const pairs = result.proposals.map((p, i): MeasuredPair => {
     const lit = measure(p.lit);
     const shadow = measure(p.shadow);
     return {
       id: p.id,
       input: {
         id: p.id,
-        lit: measurementFromStatistics(lit.stats),
-        shadow: measurementFromStatistics(shadow.stats),
+        lit: { ...measurementFromStatistics(lit.stats), correlatedTextureVariance: texture[i]!.lit },
+        shadow: {
+          ...measurementFromStatistics(shadow.stats),
+          correlatedTextureVariance: texture[i]!.shadow,
+        },
+        confidence: p.confidence,
         ...(options.litNormalWorld && { litNormalWorld: options.litNormalWorld }),
         ...(options.skyVisibilityLit !== undefined && { skyVisibilityLit: options.skyVisibilityLit }),
         ...(options.skyVisibilityShadow !== undefined && {

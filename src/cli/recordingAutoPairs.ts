@@ -22,6 +22,7 @@ import type { RecordingFrame, RecordingManifest } from '../recording/manifest.js
 import type { SkyVisibilitySource } from '../recording/patchSkyVisibility.js';
 import {
   proposalPairInput,
+  proposalsTextureVariances,
   proposePairs,
   regionSkyVisibility,
   type GroundView,
@@ -73,12 +74,15 @@ export function autoFramePairs(
     lit: regionSkyVisibility(p.lit, result.analysis, groundView, polygons),
     shadow: regionSkyVisibility(p.shadow, result.analysis, groundView, polygons),
   }));
-  // The proposals lie on the recording's ground plane: their lit side faces its normal.
+  // The proposals lie on the recording's ground plane: their lit side faces its normal. The
+  // texture's scaling is measured over all of the frame's proposals at once.
+  const texture = proposalsTextureVariances(result, image);
   const pairs = result.proposals.map((p, i) =>
     proposalPairInput(p, image, result.analysis, {
       normalWorld: plane.normal,
       skyVisibilityLit: skyVisibility[i]!.lit.skyVisibility,
       skyVisibilityShadow: skyVisibility[i]!.shadow.skyVisibility,
+      textureVariance: texture[i],
     }),
   );
   const unavailable =

@@ -37,6 +37,12 @@ export interface PairInput {
    * of Eq. 10 (groundAlbedo.ts). Default: EstimateInput.groundAlbedo, else none.
    */
   groundAlbedo?: number;
+  /**
+   * The probability, in (0, 1], that this pair is what it claims — a sun shadow and lit ground of
+   * one material — as an automatic pair's proposal confidence gives it. Its fusion weight is
+   * multiplied by it (pairFusion.ts). Default 1: a tapped pair is what the person chose.
+   */
+  confidence?: number;
 }
 
 export interface PairThresholds {
@@ -81,6 +87,8 @@ export interface PairAssessment {
   ratioSigma: Rgb;
   /** Weight multiplier for patches with some clipped pixels, in (0, 1]. */
   clippingPenalty: number;
+  /** The input's confidence (PairInput.confidence; 1 when none): a weight multiplier in (0, 1]. */
+  confidence: number;
   /**
    * Texture ratio: the larger over channels of (σ/μ of one patch) / (σ/μ of the other), ≥ 1. A
    * Lambertian material's relative texture does not depend on its lighting, so two taps of the same
@@ -155,13 +163,28 @@ function checkPatch(
       `the ${name} patch's standard deviation is not three finite non-negative numbers`,
     );
   }
+  const tv = m.correlatedTextureVariance ?? 0;
+  if (!(tv >= 0 && Number.isFinite(tv)))
+    return reject(
+      a,
+      'invalid-input',
+      `the ${name} patch's correlated texture variance ${fmt(tv)} is not a finite number ≥ 0`,
+    );
   return null;
 }
 
+/**
+ * The standard error of each channel's mean: the white pixel noise σ/√N, and the texture
+ * correlated over the patch (Var ln mean = correlatedTextureVariance, so μ²· that in linear).
+ */
 function standardError(m: PatchMeasurement, target: Rgb): Rgb {
   const n = m.pixelCount ?? Number.POSITIVE_INFINITY;
   const sd = m.standardDeviation;
-  for (let c = 0; c < 3; c++) target[c] = sd && Number.isFinite(n) ? sd[c]! / Math.sqrt(n) : 0;
+  const tv = m.correlatedTextureVariance ?? 0;
+  for (let c = 0; c < 3; c++) {
+    const white = sd && Number.isFinite(n) ? sd[c]! / Math.sqrt(n) : 0;
+    target[c] = tv > 0 ? Math.hypot(white, m.meanLinear[c]! * Math.sqrt(tv)) : white;
+  }
   return target;
 }
 
@@ -197,6 +220,7 @@ export function createPairAssessment(): PairAssessment {
     ratio: [0, 0, 0],
     ratioSigma: [0, 0, 0],
     clippingPenalty: 1,
+    confidence: 1,
     textureRatio: 1,
   };
 }
@@ -238,6 +262,7 @@ export function assessPair(
   a.litIncidenceCos = 0;
   a.skyVisibilityLit = 1;
   a.clippingPenalty = 1;
+  a.confidence = 1;
   a.textureRatio = 1;
   for (let c = 0; c < 3; c++) a.beta[c] = a.ratio[c] = a.ratioSigma[c] = 0;
   if (checkPatch(a, 'lit', input?.lit, thresholds) ?? checkPatch(a, 'shadow', input?.shadow, thresholds))
@@ -253,6 +278,10 @@ export function assessPair(
   if (!(vShadow > 0 && vShadow <= 1))
     return reject(a, 'invalid-input', `the shadow patch's sky visibility ${fmt(vShadow)} is not in (0, 1]`);
   a.skyVisibilityLit = vLit;
+  const confidence = input.confidence ?? 1;
+  if (!(confidence > 0 && confidence <= 1))
+    return reject(a, 'invalid-input', `the pair's confidence ${fmt(confidence)} is not in (0, 1]`);
+  a.confidence = confidence;
   const albedo = input.groundAlbedo;
   if (albedo !== undefined && !(albedo >= GROUND_ALBEDO_RANGE.min && albedo <= GROUND_ALBEDO_RANGE.max))
     return reject(

@@ -3,7 +3,14 @@
  *
  * Each usable pair's ratio (Eq. 8) is weighted by its inverse variance (the minimum-variance
  * unbiased combination of independent measurements: JCGM 100:2008; Taylor 1997, ch. 7), times a
- * penalty for clipped pixels. Ratios are fused unclamped and clamped to ≥ 0 only after, so a
+ * penalty for clipped pixels and times the pair's confidence (the probability that it is a sun
+ * shadow and lit ground of one material: 1 for a tapped pair, the proposal's confidence for an
+ * automatic one), in the median as in the mean. Under a mixture of valid pairs and outliers the
+ * weight of a measurement is its precision times its probability of being valid (the E-step of
+ * EM for a two-component mixture: Dempster, Laird & Rubin 1977); the confidence is that
+ * probability before the data are compared. The variance itself includes, for automatic pairs,
+ * the texture correlated over each region (textureVariance.ts), so that small regions count for
+ * what their means are worth. Ratios are fused unclamped and clamped to ≥ 0 only after, so a
  * covered sun does not bias the mean upward.
  *
  * A pair that disagrees with the others — a tap on another material, or in a shadow the user did
@@ -13,6 +20,8 @@
  *
  * References
  * - JCGM 100:2008 (GUM); Taylor, J. R. (1997), An Introduction to Error Analysis, 2nd ed., ch. 7.
+ * - Dempster, A. P., Laird, N. M. & Rubin, D. B. (1977). Maximum likelihood from incomplete data
+ *   via the EM algorithm. JRSS B 39(1).
  */
 import type { Rgb } from '../radiometry/rgb.js';
 import type { PairAssessment } from './pairAssessment.js';
@@ -108,7 +117,8 @@ export function fusePairs(
     if (!pairIsUsed(p.status)) continue;
     for (let c = 0; c < 3; c++) {
       const s = p.ratioSigma[c]!;
-      weight[3 * used + c] = p.clippingPenalty / Math.max(s * s, 1e-24 * (1 + p.ratio[c]! ** 2));
+      weight[3 * used + c] =
+        (p.clippingPenalty * p.confidence) / Math.max(s * s, 1e-24 * (1 + p.ratio[c]! ** 2));
     }
     order[used] = i;
     usedPosition[i] = used;

@@ -13,6 +13,12 @@ export interface PatchMeasurement {
   standardDeviation?: Readonly<Rgb>;
   /** Share of the patch's pixels that were clipped, in [0, 1]. Unknown: 0. */
   clippedFraction?: number;
+  /**
+   * Variance of ln(mean) from the patch's texture being correlated over many pixels, beyond the
+   * white pixel noise standardDeviation²/pixelCount (textureVariance.ts). An automatic region
+   * measures it from its own block means; a tapped patch gives none. Unknown: 0.
+   */
+  correlatedTextureVariance?: number;
 }
 
 /** The measurement of a patch from its CPU (or GPU) statistics: the robust mean and its spread. */

@@ -1,10 +1,13 @@
 /**
  * From a proposal to the estimator's input: the `PairInput` that `estimateDaylight` takes
  * (src/estimate), measured on the full-resolution image with the same robust patch statistics as a
- * tapped patch, so an automatic pair and a tapped one are judged alike.
+ * tapped patch, so an automatic pair and a tapped one are judged alike — plus what only an
+ * automatic pair has: its confidence, and each region's texture correlated over its pixels
+ * (src/estimate/textureVariance.ts), both of which the fusion weighs.
  */
 import type { PairInput } from '../estimate/pairAssessment.js';
 import { measurementFromStatistics } from '../estimate/patchMeasurement.js';
+import { pairsTextureVariances } from '../estimate/regionTexture.js';
 import type { LinearImage } from '../radiometry/linearImage.js';
 import { patchStatistics } from '../radiometry/patchStatistics.js';
 import type { Vec3 } from '../math/vec3.js';
@@ -37,6 +40,11 @@ export interface PairInputOptions {
   /** V_s and V'_s of the lit and shadow regions. Default 1 (open ground). */
   skyVisibilityLit?: number;
   skyVisibilityShadow?: number;
+  /**
+   * The regions' correlated texture variances (src/estimate/regionTexture.ts), when measured with
+   * an α pooled over other proposals too; default: measured on this pair's two regions alone.
+   */
+  textureVariance?: { lit: number; shadow: number };
 }
 
 /**
@@ -54,12 +62,21 @@ export function proposalPairInput(
       `the image is ${image.width}×${image.height} but the proposals were made on ${analysis.fullWidth}×${analysis.fullHeight}`,
     );
   }
-  const measure = (region: ProposedRegion) =>
-    measurementFromStatistics(patchStatistics(image, regionFullResolutionIndices(region, analysis)));
+  const litPixels = regionFullResolutionIndices(proposal.lit, analysis);
+  const shadowPixels = regionFullResolutionIndices(proposal.shadow, analysis);
+  const texture =
+    options.textureVariance ??
+    pairsTextureVariances(image, [{ lit: litPixels, shadow: shadowPixels }]).pairs[0]!;
+  const measure = (pixels: Uint32Array, textureVariance: number) => ({
+    ...measurementFromStatistics(patchStatistics(image, pixels)),
+    correlatedTextureVariance: textureVariance,
+  });
   return {
     id: proposal.id,
-    lit: measure(proposal.lit),
-    shadow: measure(proposal.shadow),
+    lit: measure(litPixels, texture.lit),
+    shadow: measure(shadowPixels, texture.shadow),
+    // The proposal's confidence is the fusion's prior that it is a same-material sun/shadow pair.
+    confidence: proposal.confidence,
     litNormalWorld: options.normalWorld,
     skyVisibilityLit: options.skyVisibilityLit,
     skyVisibilityShadow: options.skyVisibilityShadow,
@@ -72,5 +89,22 @@ export function proposalsPairInputs(
   image: LinearImage,
   options: PairInputOptions = {},
 ): PairInput[] {
-  return result.proposals.map((p) => proposalPairInput(p, image, result.analysis, options));
+  const texture = proposalsTextureVariances(result, image);
+  return result.proposals.map((p, i) =>
+    proposalPairInput(p, image, result.analysis, { ...options, textureVariance: texture[i] }),
+  );
+}
+
+/** Every proposal's correlated texture variances, with one α pooled over all their regions. */
+export function proposalsTextureVariances(
+  result: PairProposals,
+  image: LinearImage,
+): { lit: number; shadow: number }[] {
+  return pairsTextureVariances(
+    image,
+    result.proposals.map((p) => ({
+      lit: regionFullResolutionIndices(p.lit, result.analysis),
+      shadow: regionFullResolutionIndices(p.shadow, result.analysis),
+    })),
+  ).pairs;
 }

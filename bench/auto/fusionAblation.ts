@@ -133,6 +133,49 @@ for (const [name, promise] of sets) {
     );
   }
 }
+// The held-out stills together: per variant the mean and median error, how many are within 2×
+// the tapped error (the goal), and the same over the stills with more than one pair (where the
+// fusion has something to weigh).
+type RenderedEntry = {
+  tapped: number | null;
+  autoVPlanesByFusion: Record<string, number | null>;
+  heldout: boolean;
+  perFrame: { planesV: unknown[] }[];
+};
+const held = Object.values(rendered as Record<string, RenderedEntry>).filter((r) => r.heldout);
+const heldoutSummary = Object.fromEntries(
+  FUSION_VARIANTS.map((v) => {
+    const scored = held.filter((r) => r.autoVPlanesByFusion[v] !== null && r.tapped !== null);
+    const errors = scored.map((r) => r.autoVPlanesByFusion[v]!);
+    const multi = scored
+      .filter((r) => r.perFrame[0]!.planesV.length > 1)
+      .map((r) => r.autoVPlanesByFusion[v]!);
+    return [
+      v,
+      {
+        stills: scored.length,
+        mean: errors.length ? mean(errors) : null,
+        median: errors.length ? median(errors) : null,
+        within2xTapped: scored.filter((r) => r.autoVPlanesByFusion[v]! <= 2 * r.tapped!).length,
+        multiPairStills: multi.length,
+        multiPairMean: multi.length ? mean(multi) : null,
+      },
+    ];
+  }),
+);
+if (held.length > 0) {
+  console.log(
+    `
+| held-out stills (${held.length}) | ${FUSION_VARIANTS.join(' | ')} |
+|---|${FUSION_VARIANTS.map(() => '---:').join('|')}|`,
+  );
+  const row = (label: string, cell: (s: (typeof heldoutSummary)[string]) => string) =>
+    console.log(`| ${label} | ${FUSION_VARIANTS.map((v) => cell(heldoutSummary[v]!)).join(' | ')} |`);
+  row('mean error', (s) => pct(s.mean));
+  row('median error', (s) => pct(s.median));
+  row('within 2× tapped', (s) => `${s.within2xTapped} of ${s.stills}`);
+  row('mean error, stills with ≥ 2 pairs', (s) => `${pct(s.multiPairMean)} (${s.multiPairStills})`);
+}
 mkdirSync('bench/results', { recursive: true });
 writeFileSync(
   'bench/results/auto-fusion.json',
@@ -145,6 +188,7 @@ writeFileSync(
       realPairs: real,
       realSummary,
       rendered,
+      heldoutSummary,
     },
     null,
     2,

@@ -4,6 +4,8 @@
  * shadowed ground, lit ground, off the ground), their V from the generator's planes
  * (bench/auto/planes) and the ratio error each proposal gives alone.
  *   node --import tsx bench/auto/probeRendered.ts [recording] [frameStep] [--dump FILE.json]
+ * (recording: a committed still's name, `sample`, or a held-out still's, ho-…, in bench/auto/heldout).
+ * Each proposal's line also gives its confidence and its regions' correlated texture variance.
  * --dump writes the stills' proposals (β, V from planes, each region's full-resolution pixel
  * indices) for bench/auto/render_beta.py, which measures the same regions in the renderer's own
  * sun, sky and albedo images.
@@ -31,10 +33,15 @@ const cases: [string, string][] = [
   ['test/fixtures/scenes/wall-paving-z55', 'wall-paving-z55'],
   ['examples/sample-recording', 'sample'],
 ];
+// A held-out still (bench/scenes/heldout_stills.py) by name: its own planes and mask.
+if (only?.startsWith('ho-')) cases.push([`bench/auto/heldout/${only}`, only]);
 for (const [dir, name] of cases) {
   if (only && only !== name) continue;
   const rec = readRecording(dir);
-  const planes = JSON.parse(readFileSync(`bench/auto/planes/${name}.json`, 'utf8')).planes;
+  const heldout = name.startsWith('ho-');
+  const planes = heldout
+    ? rec.manifest.planes
+    : JSON.parse(readFileSync(`bench/auto/planes/${name}.json`, 'utf8')).planes;
   const manifest = { ...rec.manifest, planes };
   for (let i = 0; i < manifest.frames.length; i += name === 'sample' ? step : 1) {
     const frame = manifest.frames[i]!;
@@ -43,7 +50,9 @@ for (const [dir, name] of cases) {
     const image = await readFrameImage(rec, i);
     const lum = meanRelativeLuminance(image);
     const sun = frame.sun_direction_world!;
-    const maskFile = `bench/auto/masks/${name === 'sample' ? `sample-${String(i).padStart(4, '0')}` : name}.png`;
+    const maskFile = heldout
+      ? `${dir}/mask.png`
+      : `bench/auto/masks/${name === 'sample' ? `sample-${String(i).padStart(4, '0')}` : name}.png`;
     const mask = existsSync(maskFile)
       ? (() => {
           const png = pngjs.PNG.sync.read(readFileSync(maskFile));
@@ -95,7 +104,7 @@ for (const [dir, name] of cases) {
       const bb = (r: typeof p.lit) =>
         `${r.boundingBoxPx.x},${r.boundingBoxPx.y} ${r.boundingBoxPx.w}x${r.boundingBoxPx.h}`;
       console.log(
-        `  ${p.id} conf ${p.confidence.toFixed(2)} β ${p.beta.map((b) => b.toFixed(3))} V ${auto.skyVisibility[k]!.lit.skyVisibility.toFixed(3)}/${auto.skyVisibility[k]!.shadow.skyVisibility.toFixed(3)} alone ${pct(err([auto.pairs[k]!]))} % | lit [${bb(p.lit)}] ${where(p.lit)} | shadow [${bb(p.shadow)}] ${where(p.shadow)}`,
+        `  ${p.id} conf ${p.confidence.toFixed(2)} texture var ${auto.pairs[k]!.lit.correlatedTextureVariance?.toExponential(1)}/${auto.pairs[k]!.shadow.correlatedTextureVariance?.toExponential(1)} β ${p.beta.map((b) => b.toFixed(3))} V ${auto.skyVisibility[k]!.lit.skyVisibility.toFixed(3)}/${auto.skyVisibility[k]!.shadow.skyVisibility.toFixed(3)} alone ${pct(err([auto.pairs[k]!]))} % | lit [${bb(p.lit)}] ${where(p.lit)} | shadow [${bb(p.shadow)}] ${where(p.shadow)}`,
       );
     });
   }

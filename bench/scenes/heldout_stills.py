@@ -1,6 +1,6 @@
-"""Held-out rendered stills for the automatic pairs' sun/sky ratio (bench/auto/heldout.ts).
+"""Held-out rendered stills for the automatic pairs' sun/sky ratio (bench/auto/fusionAblation.ts).
 
-Eight stills nobody tuned on: the fixtures' generator (lumbra_scenes: canopy and wall layouts,
+Fourteen stills nobody tuned on: the fixtures' generator (lumbra_scenes: canopy and wall layouts,
 the four procedural materials, a bank tilted toward the sun) with seeds, materials, sun zeniths
 and a site (Madrid, late April, so the sun's azimuth differs from the fixtures' Cairo June
 morning) that the committed fixtures (seeds 11–13) and the sample (seed 20260621) do not use.
@@ -43,7 +43,7 @@ SITE = Site(latitude_deg=40.4168, longitude_deg=-3.7038, elevation_m=657.0, pres
 DAY = datetime(2025, 4, 28, tzinfo=timezone.utc)
 SPP_SUN, SPP_SKY = 64, 256  # the fixtures' (ldsampler rounds to squares of powers of two)
 
-#: name: (apparent sun zenith °, morning?, layout maker). Seeds 31–38.
+#: name: (apparent sun zenith °, morning?, layout maker). Seeds 31–38 and 41–46.
 HELDOUT = {
     "ho-canopy-paving-z35": (35.0, True, lambda s, i: canopy("ho-canopy-paving-z35", s, "paving", intr=i, seed=31)),
     "ho-canopy-grass-z50": (50.0, False, lambda s, i: canopy("ho-canopy-grass-z50", s, "grass", intr=i, seed=32)),
@@ -53,6 +53,15 @@ HELDOUT = {
     "ho-slope-grass-z30": (30.0, False, lambda s, i: canopy("ho-slope-grass-z30", s, "grass", slope_deg=20.0, intr=i, seed=36)),
     "ho-canopy-stone-z60": (60.0, True, lambda s, i: canopy("ho-canopy-stone-z60", s, "light-stone", intr=i, seed=37)),
     "ho-wall-stone-z30": (30.0, False, lambda s, i: wall("ho-wall-stone-z30", s, "light-stone", intr=i, seed=38)),
+    # A second batch, rendered after the first had scored: six of those eight stills give one pair,
+    # where fusion has nothing to weigh. A bank beside the canopy's shadow is where several pairs
+    # appear (slope-grass-z25: four), so these six all have one, of different tilts and materials.
+    "ho-slope-grass-z45": (45.0, True, lambda s, i: canopy("ho-slope-grass-z45", s, "grass", slope_deg=25.0, intr=i, seed=41)),
+    "ho-slope-grass-z28": (28.0, False, lambda s, i: canopy("ho-slope-grass-z28", s, "grass", slope_deg=15.0, intr=i, seed=42)),
+    "ho-slope-asphalt-z35": (35.0, True, lambda s, i: canopy("ho-slope-asphalt-z35", s, "asphalt", slope_deg=20.0, intr=i, seed=43)),
+    "ho-slope-stone-z50": (50.0, False, lambda s, i: canopy("ho-slope-stone-z50", s, "light-stone", slope_deg=20.0, intr=i, seed=44)),
+    "ho-slope-paving-z30": (30.0, True, lambda s, i: canopy("ho-slope-paving-z30", s, "paving", slope_deg=25.0, intr=i, seed=45)),
+    "ho-slope-grass-z35": (35.0, True, lambda s, i: canopy("ho-slope-grass-z35", s, "grass", slope_deg=10.0, intr=i, seed=46)),
 }
 
 

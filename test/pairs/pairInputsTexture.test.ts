@@ -1,7 +1,8 @@
 // What proposalsPairInputs adds for the fusion (src/pairs/pairInputs.ts): each input carries its
 // proposal's confidence, and each region its correlated texture variance with one α pooled over
 // every proposal's regions (src/estimate/regionTexture.ts) — the same numbers proposalPairInput
-// gives when handed them, so `estimate --recording --auto` (autoFramePairs) and the library agree.
+// gives when handed them, so `estimate --recording --auto` (autoFramePairs), `estimate --auto`
+// (src/cli/autoPairs.ts) and the library agree.
 // The synthetic ground's texture is value noise on 12-px and 3-px cells (syntheticGround.ts), correlated
 // far beyond a pixel, so its regions' means must carry more variance than their pixel noise.
 import { describe, expect, it } from 'vitest';
@@ -12,6 +13,7 @@ import {
   regionFullResolutionIndices,
 } from '../../src/pairs/pairInputs.js';
 import { proposePairs } from '../../src/pairs/proposePairs.js';
+import { autoPairs } from '../../src/cli/autoPairs.js';
 import { CONCRETE, ellipseDistance, renderScene, RED_BRICK } from './syntheticGround.js';
 
 describe('proposalsPairInputs: confidence and correlated texture', () => {
@@ -49,6 +51,17 @@ describe('proposalsPairInputs: confidence and correlated texture', () => {
       // Beyond the white pixel noise (cv²/N) of the same region: the texture is not white.
       const cv = input.lit.standardDeviation![1] / input.lit.meanLinear[1];
       expect(input.lit.correlatedTextureVariance!).toBeGreaterThan((cv * cv) / input.lit.pixelCount!);
+    });
+  });
+
+  it('gives `estimate --image --auto` (src/cli/autoPairs.ts) the same confidence and texture terms', () => {
+    const library = proposalsPairInputs(result, scene.image);
+    const cli = autoPairs(scene.image, {}).pairs.map((p) => p.input);
+    expect(cli.length).toBe(library.length);
+    cli.forEach((input, i) => {
+      expect(input.confidence).toBe(library[i]!.confidence);
+      expect(input.lit.correlatedTextureVariance).toBe(library[i]!.lit.correlatedTextureVariance);
+      expect(input.shadow.correlatedTextureVariance).toBe(library[i]!.shadow.correlatedTextureVariance);
     });
   });
 

@@ -39,9 +39,9 @@ for (const [dir, name] of cases) {
   if (only && only !== name) continue;
   const rec = readRecording(dir);
   const heldout = name.startsWith('ho-');
-  const planes = heldout
-    ? rec.manifest.planes
-    : JSON.parse(readFileSync(`bench/auto/planes/${name}.json`, 'utf8')).planes;
+  // A version 3 recording's own planes (the held-out stills, the sample), else the generator's.
+  const planes =
+    rec.manifest.planes ?? JSON.parse(readFileSync(`bench/auto/planes/${name}.json`, 'utf8')).planes;
   const manifest = { ...rec.manifest, planes };
   for (let i = 0; i < manifest.frames.length; i += name === 'sample' ? step : 1) {
     const frame = manifest.frames[i]!;

@@ -16,8 +16,9 @@
  * Each "auto, V from planes" figure is also scored with each fusion variant (fusionVariants.ts:
  * with and without the regions' correlated texture variance and the proposals' confidence).
  *
- * The planes: the committed stills and the sample were written before recording version 3, so
- * their generator's boxes (and the slope still's bank) come from bench/auto/planes/<name>.json
+ * The planes: a version 3 recording's own (the sample's courtyard, the held-out stills); the
+ * committed stills were written before version 3, so their generator's boxes (and the slope
+ * still's bank) come from bench/auto/planes/<name>.json
  * (bench/auto/scene_planes.py, the generator's own geometry); the canopies' legs and the
  * courtyard's person and lamp are cylinders and spheres, not planes, and stay out.
  */

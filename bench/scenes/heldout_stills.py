@@ -11,7 +11,7 @@ mask (bench/auto/shadow_masks.py: 255 shadowed ground, 0 lit ground, 128 not gro
 
 Rendered at the fixtures' samples (spp 64 sun / 256 sky: about 15 s a still on the shared 2 cores);
 one still at a time (LUMBRA_SCENES_THREADS limits Dr.Jit's threads). The output goes under
-bench/auto/heldout/ (committed: about 15 kB a still; a still already there is not rendered
+bench/auto/heldout/ (committed: about 24 kB a still, 337 kB in all; a still already there is not rendered
 again). Run from the repository root:
   LUMBRA_SCENES_THREADS=1 PYTHONPATH=bench/scenes .venv/bin/python bench/scenes/heldout_stills.py [name …]
 """

@@ -57,24 +57,11 @@ export class LumbraApp implements AppContext {
   private frameHeight = 0;
   private readonly uploader: FrameUploader;
   private readonly samplerFrame = createSamplerFrame();
-  /** The timer of pollUntilFirstSample (−1: none). */
-  private startupPoll = -1;
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
     private readonly options: LumbraAppOptions,
   ) {
-    // The canvas gets its fitted size before the WebGL context exists. Resizing it later
-    // reallocates the drawing buffer, a round trip that waits for all the GPU work queued before
-    // it — at the start, the shader pipelines being built — with the page's thread blocked
-    // (0.5–2 s on SwiftShader, bench/sampling-startup.bench.ts --trace), and with it the first
-    // frame's fetch and decode. Fitted for the canvas's own aspect (index.html: 16:9, the sample's
-    // and a phone video's); a frame of another aspect refits it (fitCanvas).
-    const [fittedWidth, fittedHeight] = this.fittedSize(canvas.width, canvas.height);
-    canvas.width = fittedWidth;
-    canvas.height = fittedHeight;
-    canvas.style.width = `${fittedWidth}px`;
-    canvas.style.height = `${fittedHeight}px`;
     this.view = new AugmentedView(canvas, { skyLightCount: options.skyLightCount });
     this.view.object.visible = false; // until the rig has a light (rigLit)
     this.pipeline = new DaylightPipeline({
@@ -134,12 +121,6 @@ export class LumbraApp implements AppContext {
   fitCanvas(width: number, height: number): void {
     this.frameWidth = width;
     this.frameHeight = height;
-    const [w, h] = this.fittedSize(width, height);
-    this.view.setSize(w, h);
-  }
-
-  /** The canvas size that shows a width × height frame whole on this window. */
-  private fittedSize(width: number, height: number): [number, number] {
     // Portrait (a phone held upright): the frame fills the width and leaves the lower part of the
     // screen to the readout and the controls (app.css); otherwise it fills the window.
     const portrait = window.matchMedia('(orientation: portrait)').matches;
@@ -147,7 +128,9 @@ export class LumbraApp implements AppContext {
       ? PORTRAIT_FRAME_HEIGHT_FRACTION * window.innerHeight
       : window.innerHeight;
     const scale = Math.min(window.innerWidth / width, heightForFrame / height);
-    return [Math.max(1, Math.floor(width * scale)), Math.max(1, Math.floor(height * scale))];
+    const w = Math.max(1, Math.floor(width * scale));
+    const h = Math.max(1, Math.floor(height * scale));
+    this.view.setSize(w, h);
   }
 
   /** Fits the canvas again (the window was resized). */
@@ -214,11 +197,9 @@ export class LumbraApp implements AppContext {
     const target = this.renderer.getRenderTarget();
     hud.tick(nowMs);
     if (mode) {
-      const outcome = pipeline.processFrame(mode.frame(nowMs, xrFrame));
+      pipeline.processFrame(mode.frame(nowMs, xrFrame));
       this.renderer.resetState(); // the sampler's submit and read-back leave their bindings behind
       this.renderer.setRenderTarget(target);
-      if (outcome === 'submitted' && mode.kind !== 'xr' && !startupMarked('first-sample'))
-        this.pollUntilFirstSample();
     }
     view.patchLabels.update(pipeline.sampler.patches);
     const lit = view.rig.sunIrradiance.lengthSq() + view.rig.skyIrradiance.lengthSq() > 0;
@@ -230,24 +211,6 @@ export class LumbraApp implements AppContext {
     if (drawn && api.frame >= 0 && !startupMarked('first-render')) markStartup('first-render');
     api.fps = hud.framesPerSecond;
     if (mode && hud.due(nowMs)) hud.show(pipeline.filtered, api.estimate.reason, mode.frameLabel());
-  }
-
-  /**
-   * Until the first sample is in, asks for it every 10 ms between animation frames too: at the
-   * start the browser's next animation frame waits for the GPU to finish the scene's first
-   * render (0.7–0.9 s on SwiftShader: no animation frame in between, bench/sampling-startup.bench.ts
-   * --trace), while the first frame's result, fenced before that render, is ready sooner.
-   */
-  private pollUntilFirstSample(): void {
-    if (this.startupPoll >= 0) return;
-    const poll = (): void => {
-      this.startupPoll = -1;
-      if (startupMarked('first-sample') || this.mode === null || this.mode.kind === 'xr') return;
-      this.pipeline.processFrame(null);
-      this.renderer.resetState();
-      this.startupPoll = window.setTimeout(poll, 10);
-    };
-    this.startupPoll = window.setTimeout(poll, 10);
   }
 
   private createApi(): LumbraPageApi {

@@ -104,10 +104,6 @@ export async function stageCosts(
       const pl = pipeline as any;
       if (pl.lastEstimate) pl.filter.update(pl.lastEstimate, 1);
     },
-    'gl:uploadParamsUsed': () => {
-      gl.activeTexture(gl.TEXTURE1);
-      gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, input.paramTexels, 1, gl.RGBA, gl.FLOAT, gpu.paramData, 0);
-    },
     submit: () => {
       sampler.submit(frame);
     },

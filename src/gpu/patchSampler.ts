@@ -12,8 +12,7 @@
  * small parameter texture and issues the passes (samplerGpu.ts), which leave the frame's results
  * in one row of a two-row texture. Every second submit reads both rows into a pixel buffer with
  * one `readPixels` and a fence (`framesPerReadback`: in Chromium each read-back costs ~0.2 ms of
- * main thread, so two frames share one; the first frame of a patch set is read alone, at once);
- * `poll` copies out the results whose fences have passed.
+ * main thread, so two frames share one); `poll` copies out the results whose fences have passed.
  * A result is at most `maxLatencyFrames` submits old: one due and still unfinished is read with a
  * wait. A frame left alone (no second submit) is read back by the next poll that follows no
  * submit. Nothing is allocated per frame but the fence WebGL requires.
@@ -130,8 +129,6 @@ export class PatchSampler extends TypedEventEmitter<SamplerEventMap> {
     width: 0,
   }));
   private readbacksIssued = 0;
-  /** The first frame submitted after setPatches (read back alone, at once). */
-  private firstFrameOfPatches = 0;
   private pollsSinceSubmit = 0;
   private submitted = 0;
   private lost = false;
@@ -264,7 +261,6 @@ export class PatchSampler extends TypedEventEmitter<SamplerEventMap> {
       result: createSampleResult(prepared),
     }));
     for (const r of this.readbacks) r.busy = false;
-    this.firstFrameOfPatches = this.submitted;
     prepared.forEach((p, i) => {
       this.lastCentres[2 * i] = p.anchorPx[0];
       this.lastCentres[2 * i + 1] = p.anchorPx[1];
@@ -354,13 +350,8 @@ export class PatchSampler extends TypedEventEmitter<SamplerEventMap> {
     this.submitted++;
     this.pollsSinceSubmit = 0;
     const previous = this.records[(frameNumber + FRAME_RECORDS - 1) % FRAME_RECORDS]!;
-    if (this.options.framesPerReadback === 1 || frameNumber === this.firstFrameOfPatches) {
-      // The first frame of a patch set is read at once, not with the next: its fence then comes
-      // before the work a renderer queues after it (at the page's start, the scene's first
-      // render and its shader builds), so the first estimate does not wait for that.
-      this.issueReadback(frameNumber, 1);
-    } else if ((frameNumber & 1) === 0) {
-      // Waits for its partner (the next submit), or for a poll without a submit.
+    if (this.options.framesPerReadback === 1 || (frameNumber & 1) === 0) {
+      if (this.options.framesPerReadback === 1) this.issueReadback(frameNumber, 1);
     } else if (previous.state === 'waiting' && previous.frame === frameNumber - 1) {
       this.issueReadback(frameNumber - 1, 2);
     } else {

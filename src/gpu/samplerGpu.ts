@@ -309,7 +309,8 @@ export class SamplerGpu {
     // Only the texels in use: the texels past them are never read this frame (a patch's spans
     // are found through its layout texel). One row of ~300 texels for two discs instead of
     // 1024 (16 kB through the command buffer's transfer memory): 50 → 33 µs of main thread a
-    // frame (bench/sampling-stages.ts, gl:uploadParams and gl:uploadParamsUsed, load 11).
+    // frame, run once a callback (bench/sampling-stages.ts in one run at load 11: the full-row
+    // upload against this one).
     const rows = Math.ceil(texels / PARAM_TEXTURE_WIDTH);
     const width = rows === 1 ? texels : PARAM_TEXTURE_WIDTH;
     gl.texSubImage2D(gl.TEXTURE_2D, 0, 0, 0, width, rows, gl.RGBA, gl.FLOAT, this.paramData, 0);

@@ -19,7 +19,6 @@ import {
   Scene,
   SRGBColorSpace,
   Texture,
-  Vector2,
   Vector3,
   WebGLRenderer,
   type Object3D,
@@ -63,7 +62,6 @@ export class AugmentedView {
   private compiling: Promise<void> | null = null;
   private readonly groundNormal = new Vector3(0, 1, 0);
   private readonly groundPoint = new Vector3();
-  private readonly sizeNow = new Vector2();
   private readonly casterAlbedo: Vec3 = [0, 0, 0];
 
   constructor(canvas: HTMLCanvasElement, options: AugmentedViewOptions) {
@@ -76,12 +74,6 @@ export class AugmentedView {
     this.renderer.outputColorSpace = SRGBColorSpace; // encode once, on output
     this.renderer.toneMapping = NoToneMapping; // keep the camera's linear units
     this.renderer.setPixelRatio(1);
-    // Asked now, while the GPU process is idle, not at the first render: a WebGL extension's
-    // first request is a round trip that waits for all queued GPU work — by then the shader
-    // builds, 0.44 s of the page's thread blocked (bench/sampling-startup.bench.ts --trace).
-    // three.js caches the answers; these are the ones its first render asks for.
-    for (const name of ['KHR_parallel_shader_compile', 'EXT_texture_filter_anisotropic', 'WEBGL_multi_draw'])
-      this.renderer.extensions.has(name);
     this.rig = new DaylightRig({ skyLightCount: options.skyLightCount });
     // sRGB bytes, not marked: the background and the catcher decode them in the shader.
     this.background = new VideoBackground(this.frameTexture, { decode: 'shader' });
@@ -101,9 +93,6 @@ export class AugmentedView {
 
   /** The canvas's drawing size, CSS px = device px (pixel ratio 1 keeps software GPUs fast). */
   setSize(width: number, height: number): void {
-    // The same size again is no resize: a resize waits for the GPU's queued work (lumbraApp.ts).
-    const size = this.renderer.getSize(this.sizeNow);
-    if (size.x === width && size.y === height) return;
     this.renderer.setSize(width, height, true);
   }
 

@@ -37,6 +37,15 @@ function unavailable(patch: PatchResult): string | null {
   return null;
 }
 
+/** The pair's confidence as its patches give it (the lit patch's first), or nothing. */
+function pairConfidence(
+  lit: PreparedPatch | undefined,
+  shadow: PreparedPatch | undefined,
+): { confidence?: number } {
+  const confidence = lit?.source.pairConfidence ?? shadow?.source.pairConfidence;
+  return confidence === undefined ? {} : { confidence };
+}
+
 export class SamplePairs {
   /** The usable pairs of the last `read`, in patch order. Reused: read before the next `read`. */
   readonly pairs: PairInput[] = [];
@@ -79,6 +88,7 @@ export class SamplePairs {
           litNormalWorld: lit?.normalWorld ?? [0, 1, 0],
           skyVisibilityLit: lit?.skyVisibility ?? 1,
           skyVisibilityShadow: shadow?.skyVisibility ?? 1,
+          ...pairConfidence(lit, shadow),
         },
       });
     }

@@ -24,6 +24,12 @@ export interface SamplerPatchBase {
   skyVisibility?: number;
   /** Outward normal, world frame; need not be unit length. Default: a world patch's own normal, turned up; an image patch: up. */
   normalWorld?: Readonly<Vec3>;
+  /**
+   * The pair's confidence in (0, 1] — an automatic proposal's (`PairProposal.confidence`) — passed
+   * to the estimator as `PairInput.confidence`, a multiplier of the pair's fusion weight. Give it
+   * on both patches of a pair (the lit patch's is used). Default: none (weight as measured).
+   */
+  pairConfidence?: number;
 }
 
 export interface WorldSamplerPatch extends SamplerPatchBase {
@@ -89,6 +95,9 @@ function checkId(patch: SamplerPatch, index: number): void {
   const v = patch.skyVisibility;
   if (v !== undefined && !(v >= 0 && v <= 1))
     throw new RangeError(`patch "${patch.id}": skyVisibility ${v} is not in [0, 1]`);
+  const confidence = patch.pairConfidence;
+  if (confidence !== undefined && !(confidence > 0 && confidence <= 1))
+    throw new RangeError(`patch "${patch.id}": pairConfidence ${confidence} is not in (0, 1]`);
 }
 
 function preparedNormal(patch: SamplerPatch, own: Vec3 | null): Vec3 {

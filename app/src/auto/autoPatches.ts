@@ -40,6 +40,7 @@ export function autoImagePatches(
       id: `${p.id}-${label}`,
       label,
       pair: p.id,
+      pairConfidence: p.confidence,
       regionPx: corners(label === 'lit' ? p.litRectPx : p.shadowRectPx).flat(),
       imageWidth,
       imageHeight,
@@ -111,9 +112,18 @@ export function autoWorldPatches(
     const lit = rectOnGround(p.litRectPx, worldFromCamera, intrinsics, plane);
     const shadow = rectOnGround(p.shadowRectPx, worldFromCamera, intrinsics, plane);
     if (!lit || !shadow) return [];
+    // The proposal's confidence weighs the pair in the fusion, as `estimate --auto` does.
+    const pairConfidence = p.confidence;
     return [
-      { id: `${p.id}-lit`, label: 'lit' as const, pair: p.id, shape: lit, ...sky(lit) },
-      { id: `${p.id}-shadow`, label: 'shadow' as const, pair: p.id, shape: shadow, ...sky(shadow) },
+      { id: `${p.id}-lit`, label: 'lit' as const, pair: p.id, pairConfidence, shape: lit, ...sky(lit) },
+      {
+        id: `${p.id}-shadow`,
+        label: 'shadow' as const,
+        pair: p.id,
+        pairConfidence,
+        shape: shadow,
+        ...sky(shadow),
+      },
     ];
   });
 }

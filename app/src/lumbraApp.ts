@@ -47,6 +47,12 @@ export class LumbraApp implements AppContext {
   private mode: AppMode | null = null;
   private readonly estimateEvent = new Event('estimate');
   private objectPresent = true;
+  /**
+   * Whether the rig has a light to draw with. Before the first estimate (or, in AR without camera
+   * pixels, the browser's light) it holds none and would draw the object black (daylightRig.ts):
+   * the object is not shown until then (the HUD says why).
+   */
+  private rigLit = false;
   private frameWidth = 0;
   private frameHeight = 0;
   private readonly uploader: FrameUploader;
@@ -57,6 +63,7 @@ export class LumbraApp implements AppContext {
     private readonly options: LumbraAppOptions,
   ) {
     this.view = new AugmentedView(canvas, { skyLightCount: options.skyLightCount });
+    this.view.object.visible = false; // until the rig has a light (rigLit)
     this.pipeline = new DaylightPipeline({
       gl: this.view.gl,
       patches: [],
@@ -195,6 +202,11 @@ export class LumbraApp implements AppContext {
       this.renderer.setRenderTarget(target);
     }
     view.patchLabels.update(pipeline.sampler.patches);
+    const lit = view.rig.sunIrradiance.lengthSq() + view.rig.skyIrradiance.lengthSq() > 0;
+    if (lit !== this.rigLit) {
+      this.rigLit = lit;
+      this.showObject();
+    }
     const drawn = view.render();
     if (drawn && api.frame >= 0 && !startupMarked('first-render')) markStartup('first-render');
     api.fps = hud.framesPerSecond;
@@ -224,8 +236,7 @@ export class LumbraApp implements AppContext {
       setObjectDrawn: (drawn: boolean) => this.view.object.setDrawn(drawn),
       setObjectPresent: (present: boolean) => {
         this.objectPresent = present;
-        this.view.object.visible = present;
-        this.view.rig.invalidateShadows();
+        this.showObject();
       },
       placeObject: (pointWorld: Vec3) => this.view.placeObject(pointWorld),
       xr: null,
@@ -246,6 +257,12 @@ export class LumbraApp implements AppContext {
         };
       },
     };
+  }
+
+  /** The object is drawn (and casts) when the page wants it and the rig has a light. */
+  private showObject(): void {
+    this.view.object.visible = this.objectPresent && this.rigLit;
+    this.view.rig.invalidateShadows();
   }
 
   get isObjectPresent(): boolean {

@@ -9,6 +9,7 @@
  * References
  * - Bertolini & Madsen 2020, Eq. 6–13 (Eq. 13 re-derived: see irradianceSolution.ts).
  */
+import { relativeLuminance } from '../radiometry/luminance.js';
 import type { Rgb } from '../radiometry/rgb.js';
 import { unoccludedSkyVisibility } from '../geometry/unoccludedSkyVisibility.js';
 import { DEG_PER_RAD } from '../math/angles.js';
@@ -350,6 +351,7 @@ const PAIR_FIELDS = {
   skyVisibilityShadow: true,
   groundAlbedo: true,
   occluderRadiance: true,
+  confidence: true,
 } as const satisfies Record<keyof PairInput, true>;
 const PAIR_KEYS = Object.keys(PAIR_FIELDS) as (keyof PairInput)[];
 const PATCH_FIELDS = {
@@ -357,6 +359,7 @@ const PATCH_FIELDS = {
   pixelCount: true,
   standardDeviation: true,
   clippedFraction: true,
+  correlatedTextureVariance: true,
 } as const satisfies Record<keyof PatchMeasurement, true>;
 const PATCH_KEYS = Object.keys(PATCH_FIELDS) as (keyof PatchMeasurement)[];
 
@@ -364,6 +367,15 @@ function copyPatch(from: PatchMeasurement, to: PatchMeasurement, mean: Rgb): Pat
   const target = to as Record<keyof PatchMeasurement, unknown>;
   for (const key of PATCH_KEYS) target[key] = from[key];
   to.meanLinear = mean;
+  // The texture's relative error multiplies the whole measured mean (the albedo varies, the light
+  // does not): relative to the smaller corrected mean it is (P/P_c)² as large in variance. The
+  // pixel noise (standardDeviation) is absolute and stays.
+  const tv = from.correlatedTextureVariance;
+  if (tv !== undefined) {
+    const measured = relativeLuminance(from.meanLinear[0]!, from.meanLinear[1]!, from.meanLinear[2]!);
+    const corrected = relativeLuminance(mean[0], mean[1], mean[2]);
+    to.correlatedTextureVariance = corrected > 0 ? tv * (measured / corrected) ** 2 : tv;
+  }
   return to;
 }
 

@@ -106,19 +106,35 @@ describe('occluderRadiance: the light of known real surfaces', () => {
   });
 
   it('off: no occluderRadiance, or none seen, is the estimate without it, float for float', () => {
-    const pair = pairWithWall(L_SUNNY, L_SHADED, 0.1);
-    const plain = estimateDaylight(input([pair]));
-    const zero = estimateDaylight(
-      input([{ ...pair, occluderRadiance: { lit: [0, 0, 0], shadow: [0, 0, 0] } }]),
-    );
-    const none = estimateDaylightWithSurfaces(input([pair]), [undefined]);
-    const empty = estimateDaylightWithSurfaces(input([pair]), [{ lit: [], shadow: [] }]);
+    // With the fusion's per-pair terms (confidence, texture variance, pixel noise), which the
+    // corrected copy must carry: two pairs, so that the weights' shares show them.
+    const base = pairWithWall(L_SUNNY, L_SHADED, 0.1);
+    const spread = {
+      pixelCount: 400,
+      standardDeviation: [0.01, 0.01, 0.01] as Rgb,
+      correlatedTextureVariance: 1e-4,
+    };
+    const pair: PairInput = {
+      ...base,
+      confidence: 0.5,
+      lit: { ...base.lit, ...spread },
+      shadow: { ...base.shadow, ...spread },
+    };
+    const second: PairInput = { ...pairWithWall(L_SUNNY, L_SHADED, 0.1), id: 'b' };
+    const zeroed: PairInput = { ...pair, occluderRadiance: { lit: [0, 0, 0], shadow: [0, 0, 0] } };
+    const plain = estimateDaylight(input([pair, second]));
+    const zero = estimateDaylight(input([zeroed, second]));
+    const none = estimateDaylightWithSurfaces(input([pair, second]), [undefined, undefined]);
+    const empty = estimateDaylightWithSurfaces(input([pair, second]), [{ lit: [], shadow: [] }, undefined]);
+    expect(plain.pairs[0]!.weight).toBeLessThan(plain.pairs[1]!.weight);
     for (const other of [zero, none.estimate, empty.estimate]) {
       for (let c = 0; c < 3; c++) {
         expect(Object.is(other.sunIrradiance[c], plain.sunIrradiance[c])).toBe(true);
         expect(Object.is(other.skyIrradiance[c], plain.skyIrradiance[c])).toBe(true);
       }
       expect(other.pairs[0]!.ratio).toEqual(plain.pairs[0]!.ratio);
+      expect(other.pairs[0]!.ratioSigma).toEqual(plain.pairs[0]!.ratioSigma);
+      expect(other.pairs.map((p) => p.weight)).toEqual(plain.pairs.map((p) => p.weight));
       expect(other.whiteBalanceConstant).toBe(plain.whiteBalanceConstant);
       expect(other.warnings).toEqual(plain.warnings);
     }

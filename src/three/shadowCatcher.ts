@@ -278,12 +278,19 @@ function setIrradianceRgb(target: Color, value: ArrayLike<number>): void {
     value !== null &&
     typeof value === 'object' &&
     value.length === 3 &&
-    [value[0], value[1], value[2]].every((x) => typeof x === 'number' && Number.isFinite(x) && x >= 0);
+    isIrradiance(value[0]) &&
+    isIrradiance(value[1]) &&
+    isIrradiance(value[2]);
   if (!ok)
     throw new RangeError(
       `occluderIrradiance ${JSON.stringify(value === null || typeof value !== 'object' ? value : Array.from(value as ArrayLike<unknown>))} is not three finite numbers ≥ 0`,
     );
   target.setRGB(value[0]!, value[1]!, value[2]!);
+}
+
+/** No allocation: the setter may run each time the estimate changes. */
+function isIrradiance(x: unknown): x is number {
+  return typeof x === 'number' && Number.isFinite(x) && x >= 0;
 }
 
 function isAlbedo(x: unknown): x is number {

@@ -36,6 +36,8 @@ interface Scenario {
   /** ms to wait between frames (0: all in one go). */
   waitMs: number;
   patches: 'image' | 'world' | 'none';
+  /** After the first frame, wait until a limit has fired before offering the others. */
+  awaitLimit?: boolean;
 }
 
 const BASE: Scenario = {
@@ -122,6 +124,9 @@ async function run(page: Page, scenario: Scenario): Promise<Outcome> {
       recorder.setPatchOffset(k, 'lit-1', [k, 0]);
       recorder.setPatchOffset(k, 'shadow-1', k === 1 ? null : [0, -k]);
       if (s.waitMs > 0) await new Promise((done) => setTimeout(done, s.waitMs));
+      // The encoder's first frame takes a variable time (the worker starts): wait for the limit itself.
+      while (s.awaitLimit === true && k === 0 && limits.length === 0)
+        await new Promise((done) => setTimeout(done, 10));
     }
     try {
       const saved = await recorder.stop();
@@ -231,12 +236,12 @@ describe('the session recorder in the browser', () => {
     const lm = saved(long).manifest;
     expect(lm.frames).toHaveLength(5); // 0, 0.25, …, 1 s
     expect(lm.app!['stopped_by_limit']).toBe('duration');
-    // One byte: the first encoded frame reaches it; frames offered while it was encoding are kept,
-    // none after (the worker's start makes the first encode take a variable time).
-    const big = await run(page, { ...BASE, frames: 6, waitMs: 400, limits: { maxBytes: 1 } });
+    // One byte: the first encoded frame reaches it. The other five are offered once the limit has
+    // fired (the worker's start makes the first encode take a variable time), and none is taken.
+    const big = await run(page, { ...BASE, frames: 6, waitMs: 0, awaitLimit: true, limits: { maxBytes: 1 } });
     expect(big.limits).toEqual(['bytes']);
     const bm = saved(big).manifest;
-    expect(big.taken).toBeLessThan(6);
+    expect(big.taken).toBe(1);
     expect(bm.frames).toHaveLength(big.taken);
     expect(bm.app!['stopped_by_limit']).toBe('bytes');
   });

@@ -15,6 +15,7 @@ import type {
   ProposedRegion,
 } from './proposal.js';
 import { boundingBoxPx, outlinePx } from './regionMasks.js';
+import { scratchI32, scratchU8 } from './scratchBuffers.js';
 
 /** One member's proposal: its eroded shadow and lit analysis pixels. */
 export interface MemberProposal {
@@ -82,15 +83,37 @@ function popcount(v: number): number {
   return c;
 }
 
-/** One pair of the vote: per pixel, a bit per member that has it in its shadow (or lit) set. */
+/** One side (shadow or lit) of a cluster: per pixel, a bit per member that has it in its set. */
+interface PixelUnion {
+  bits: Uint8Array;
+  /** Pixels with any bit set. */
+  count: number;
+  /** The lowest and highest pixel with a bit set (lo > hi: none). */
+  lo: number;
+  hi: number;
+}
+
+/** One pair of the vote: its shadow and lit sets, member by member. */
 interface Cluster {
-  shadowBits: Uint8Array;
-  litBits: Uint8Array;
-  /** The pixels with any bit set, in the order first set. */
-  shadowUnion: number[];
-  litUnion: number[];
+  shadow: PixelUnion;
+  lit: PixelUnion;
   members: number;
   outlineSupport: number[];
+}
+
+/**
+ * The clusters' bit images come from scratch (scratchBuffers.ts): two of the analysis image's size
+ * per cluster, which fresh would be allocated and zeroed for every cluster of every mode tried.
+ * They are handed out zero and cleared again over the span they were set in (releaseUnion) before
+ * the vote returns, so the next user finds them zero.
+ */
+function takeUnion(name: string, n: number): PixelUnion {
+  return { bits: scratchU8(name, n), count: 0, lo: n, hi: -1 };
+}
+
+function releaseUnion(u: PixelUnion): void {
+  if (u.hi >= u.lo) u.bits.fill(0, u.lo, u.hi + 1);
+  u.count = 0;
 }
 
 /** How much of `pixels` is already in the cluster's union, over the smaller of the two. */
@@ -100,63 +123,46 @@ function overlap(pixels: Uint32Array, bits: Uint8Array, unionCount: number): num
   return inside / Math.max(1, Math.min(pixels.length, unionCount));
 }
 
+function addPixels(u: PixelUnion, pixels: Uint32Array, bit: number): void {
+  const { bits } = u;
+  let { count, lo, hi } = u;
+  for (let i = 0; i < pixels.length; i++) {
+    const p = pixels[i]!;
+    const b = bits[p]!;
+    if (!b) {
+      count++;
+      if (p < lo) lo = p;
+      if (p > hi) hi = p;
+    }
+    bits[p] = b | bit;
+  }
+  u.count = count;
+  u.lo = lo;
+  u.hi = hi;
+}
+
 function add(cluster: Cluster, m: MemberProposal): void {
   const bit = 1 << m.member;
-  for (let i = 0; i < m.shadow.length; i++) {
-    const p = m.shadow[i]!;
-    if (!cluster.shadowBits[p]) cluster.shadowUnion.push(p);
-    cluster.shadowBits[p] = cluster.shadowBits[p]! | bit;
-  }
-  for (let i = 0; i < m.lit.length; i++) {
-    const p = m.lit[i]!;
-    if (!cluster.litBits[p]) cluster.litUnion.push(p);
-    cluster.litBits[p] = cluster.litBits[p]! | bit;
-  }
+  addPixels(cluster.shadow, m.shadow, bit);
+  addPixels(cluster.lit, m.lit, bit);
   cluster.members |= bit;
   cluster.outlineSupport.push(m.outlineSupport);
 }
 
 /**
- * `values` (each below `limit`) ascending, in a new array: a least-significant-digit radix sort,
- * 11 bits a pass (two passes below 2²² pixels). Written here because TypedArray.prototype.sort
- * took a tenth of the whole call on the vote's pixel lists (tens of thousands of indices), about
- * five times as long as this.
+ * The pixels at least `need` members agree on, ascending; all members' pixels when that is too few.
+ * Read off the bit image in pixel order over the span set, so they come out ascending with no sort.
  */
-export function sortPixelIndices(values: Uint32Array, limit: number): Uint32Array {
-  let from = Uint32Array.from(values);
-  let to = new Uint32Array(values.length);
-  const counts = new Int32Array(2049);
-  for (let shift = 0; shift < 32; shift += 11) {
-    if (shift > 0 && (limit - 1) >>> shift === 0) break;
-    counts.fill(0);
-    for (let i = 0; i < from.length; i++) {
-      const slot = ((from[i]! >>> shift) & 2047) + 1;
-      counts[slot] = counts[slot]! + 1;
-    }
-    for (let b = 0; b < 2048; b++) counts[b + 1] = counts[b + 1]! + counts[b]!;
-    for (let i = 0; i < from.length; i++) {
-      const v = from[i]!;
-      const slot = (v >>> shift) & 2047;
-      to[counts[slot]!] = v;
-      counts[slot] = counts[slot]! + 1;
-    }
-    const t = from;
-    from = to;
-    to = t;
-  }
-  return from;
-}
-
-/** The pixels at least `need` members agree on, ascending; all members' pixels when that is too few. */
-function agreed(bits: Uint8Array, union: readonly number[], need: number, minPx: number): Uint32Array {
+function agreed(u: PixelUnion, need: number, minPx: number): Uint32Array {
+  const { bits, lo, hi } = u;
+  const picked = scratchI32('vote.picked', bits.length);
   const pick = (k: number) => {
-    const out = new Uint32Array(union.length);
     let count = 0;
-    for (let i = 0; i < union.length; i++) {
-      const p = union[i]!;
-      if (popcount(bits[p]!) >= k) out[count++] = p;
+    for (let p = lo; p <= hi; p++) {
+      const b = bits[p]!;
+      if (b && popcount(b) >= k) picked[count++] = p;
     }
-    return sortPixelIndices(out.subarray(0, count), bits.length);
+    return Uint32Array.from(picked.subarray(0, count));
   };
   const strict = pick(need);
   return strict.length >= minPx || need <= 1 ? strict : pick(1);
@@ -185,16 +191,14 @@ export function combineMemberProposals(
     const home = clusters.find(
       (c) =>
         !(c.members & (1 << m.member)) &&
-        overlap(m.shadow, c.shadowBits, c.shadowUnion.length) >= SAME_PAIR_OVERLAP &&
-        overlap(m.lit, c.litBits, c.litUnion.length) >= SAME_PAIR_OVERLAP,
+        overlap(m.shadow, c.shadow.bits, c.shadow.count) >= SAME_PAIR_OVERLAP &&
+        overlap(m.lit, c.lit.bits, c.lit.count) >= SAME_PAIR_OVERLAP,
     );
     if (home) add(home, m);
     else {
       const c: Cluster = {
-        shadowBits: new Uint8Array(n),
-        litBits: new Uint8Array(n),
-        shadowUnion: [],
-        litUnion: [],
+        shadow: takeUnion(`vote.shadow.${clusters.length}`, n),
+        lit: takeUnion(`vote.lit.${clusters.length}`, n),
         members: 0,
         outlineSupport: [],
       };
@@ -207,8 +211,10 @@ export function combineMemberProposals(
     const found = popcount(c.members);
     // A majority of the members that found the pair: 1 of 1, 2 of 2, 2 of 3.
     const need = Math.floor(found / 2) + 1;
-    const shadow = measurePixels(agreed(c.shadowBits, c.shadowUnion, need, opts.minRegionPx), a, logY);
-    const lit = measurePixels(agreed(c.litBits, c.litUnion, need, opts.minRegionPx), a, logY);
+    const shadow = measurePixels(agreed(c.shadow, need, opts.minRegionPx), a, logY);
+    const lit = measurePixels(agreed(c.lit, need, opts.minRegionPx), a, logY);
+    releaseUnion(c.shadow);
+    releaseUnion(c.lit);
     if (shadow.indices.length < opts.minRegionPx || lit.indices.length < opts.minRegionPx) continue;
     const beta: Rgb = [0, 1, 2].map((k) => shadow.mean[k]! / lit.mean[k]!) as Rgb;
     if (!beta.every((b) => b > 0 && b < 1)) continue; // Eq. 12 with a sun: 0 < β < 1

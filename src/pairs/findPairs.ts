@@ -17,8 +17,8 @@ import type {
 import { logLuminance, type RegionGraph } from './regionGraph.js';
 import { erodeClasses } from './regionMasks.js';
 import { scratchU8 } from './scratchBuffers.js';
-import { consensusModes, type Consensus, type ShadowEdge } from './shadowEdges.js';
-import { labelEnergy } from './labelEnergy.js';
+import { consensusModes, hypotWithin, type Consensus, type ShadowEdge } from './shadowEdges.js';
+import { labelEnergy, type LabelEnergy } from './labelEnergy.js';
 import { shadowLabels } from './shadowLabels.js';
 import { blockMoves } from './labelBlocks.js';
 import { logImages, type LogImages } from './logImages.js';
@@ -204,9 +204,17 @@ function candidates(
   return { list, componentsWithoutLit };
 }
 
+/** One member's labelling for a mode: what its share of the shadow mask is made from. */
+interface MemberLabelling {
+  energy: LabelEnergy;
+  /** ICM's labels per region (1: shadow). */
+  labels: Uint8Array;
+}
+
 /**
  * One segmentation's proposals for the shared step d: its shadow labels, and per candidate the
- * eroded shadow and lit pixels. Also adds the member's per-pixel shadow label to `shadowVotes`.
+ * eroded shadow and lit pixels. The labelling is returned for the shadow mask, which only the
+ * mode finally reported needs (shadowMaskOf).
  */
 function memberProposals(
   seg: Segmentation,
@@ -216,36 +224,40 @@ function memberProposals(
   height: number,
   clipThresholdLinear: number,
   opts: ProposePairsOptions,
-  shadowVotes: Uint8Array,
-): { proposals: MemberProposal[]; componentsWithoutLit: number; candidates: number; shadowPixels: number } {
+): {
+  proposals: MemberProposal[];
+  componentsWithoutLit: number;
+  candidates: number;
+  labelling: MemberLabelling;
+} {
   const n = width * height;
-  const supported = seg.edges.filter(
-    (e) => Math.hypot(e.step[0] - d[0], e.step[1] - d[1], e.step[2] - d[2]) <= SUPPORT_RADIUS_LOG,
+  const supported = seg.edges.filter((e) =>
+    hypotWithin(e.step[0] - d[0], e.step[1] - d[1], e.step[2] - d[2], SUPPORT_RADIUS_LOG),
   );
   const truncation = Math.min(0.5, Math.max(0.15, 0.5 * Math.hypot(...d)));
   const energy = labelEnergy(seg.graph, d, supported, Math.log(clipThresholdLinear), truncation);
   const labels = shadowLabels(energy, supported);
-  // The image's shadow mask takes the lower minimum of the labelling's energy that block moves
-  // find (labelBlocks.ts: lit blocks that are the unlabelled rest of a shadow); the pairs keep
-  // ICM's labels, grown region by region from the supported steps. Measured both ways on the 19
-  // shared pairs (docs/auto-pairs.md): pairs from the block labels scored 3.70 mean ΔE00 against
-  // 3.80, but moved by up to 4.7 under a 1-px shift and 2.5 under ±1 code of noise (a whole block
-  // joins a shadow or not), against under 2 from ICM's; the gain did not survive the
-  // perturbations (their means 3.77–3.92 against 3.70–3.90), so the pairs stay as they were.
-  const maskLabels = blockMoves(energy, Uint8Array.from(labels));
+  const found = candidates(seg.graph, labels, supported, d);
+  const labelling = { energy, labels };
+  const area = (regions: readonly number[]) => regions.reduce((sum, r) => sum + seg.graph.size[r]!, 0);
+  const large = found.list.filter(
+    (cand) => area(cand.shadowRegions) >= opts.minRegionPx && area(cand.litRegions) >= opts.minRegionPx,
+  );
+  const proposals: MemberProposal[] = [];
+  const result = {
+    proposals,
+    componentsWithoutLit: found.componentsWithoutLit,
+    candidates: found.list.length,
+    labelling,
+  };
+  if (large.length === 0) return result; // nothing to erode: no candidate is large enough
   // Per pixel: 2 shadow, 1 lit, 0 no measurement; the erosion of each class keeps pixels away
   // from the shadow's outline (penumbra), from invalid pixels and from the image's edge.
   const classOf = scratchU8('member.classOf', n); // scratch: read only here (scratchBuffers.ts)
-  let shadowPixels = 0;
+  const regionLabels = seg.labels;
   for (let p = 0; p < n; p++) {
-    const l = seg.labels[p]!;
-    classOf[p] = 0;
-    if (l < 0) continue;
-    if (maskLabels[l]) {
-      shadowPixels++;
-      shadowVotes[p] = shadowVotes[p]! + 1;
-    }
-    classOf[p] = labels[l] ? 2 : 1;
+    const l = regionLabels[p]!;
+    classOf[p] = l < 0 ? 0 : labels[l] ? 2 : 1;
   }
   const interior = erodeClasses(
     classOf,
@@ -255,8 +267,6 @@ function memberProposals(
     scratchU8('member.interior', n),
     scratchU8('member.erosionRows', n),
   );
-  const found = candidates(seg.graph, labels, supported, d);
-  const area = (regions: readonly number[]) => regions.reduce((sum, r) => sum + seg.graph.size[r]!, 0);
   const interiorPixels = (regions: readonly number[], cls: number) => {
     let count = 0;
     for (const r of regions) count += seg.offsets[r + 1]! - seg.offsets[r]!;
@@ -270,23 +280,58 @@ function memberProposals(
     }
     return out.subarray(0, count);
   };
-  const proposals: MemberProposal[] = [];
-  for (const cand of found.list) {
-    if (area(cand.shadowRegions) < opts.minRegionPx || area(cand.litRegions) < opts.minRegionPx) continue;
+  for (const cand of large) {
     const shadow = interiorPixels(cand.shadowRegions, 2);
     const lit = interiorPixels(cand.litRegions, 1);
     if (shadow.length < opts.minRegionPx || lit.length < opts.minRegionPx) continue;
     proposals.push({ member, shadow, lit, outlineSupport: cand.outlineSupport });
   }
-  return {
-    proposals,
-    componentsWithoutLit: found.componentsWithoutLit,
-    candidates: found.list.length,
-    shadowPixels,
-  };
+  return result;
 }
 
-/** The proposals for one mode of the shared β, from every member of the ensemble. */
+/**
+ * The image's shadow mask for one mode: the lower minimum of each member's labelling energy that
+ * block moves find (labelBlocks.ts: lit blocks that are the unlabelled rest of a shadow), and of
+ * those, pixel by pixel, the majority of the members that label any shadow for this β (one whose
+ * segmentation missed the shadow altogether has no say on where its edge runs). The pairs keep
+ * ICM's labels, grown region by region from the supported steps. Measured both ways on the 19
+ * shared pairs (docs/auto-pairs.md): pairs from the block labels scored 3.70 mean ΔE00 against
+ * 3.80, but moved by up to 4.7 under a 1-px shift and 2.5 under ±1 code of noise (a whole block
+ * joins a shadow or not), against under 2 from ICM's; the gain did not survive the perturbations
+ * (their means 3.77–3.92 against 3.70–3.90), so the pairs stay as they were. Only the mode that is
+ * reported needs its mask, so it is made for that one alone (the modes tried before it gave none).
+ */
+function shadowMaskOf(
+  members: readonly Segmentation[],
+  labellings: readonly MemberLabelling[],
+  n: number,
+): Uint8Array {
+  const shadowVotes = scratchU8('mode.shadowVotes', n).fill(0); // read only here
+  let seeing = 0;
+  members.forEach((seg, k) => {
+    const { energy, labels } = labellings[k]!;
+    const maskLabels = blockMoves(energy, Uint8Array.from(labels));
+    const regionLabels = seg.labels;
+    let shadowPixels = 0;
+    for (let p = 0; p < n; p++) {
+      const l = regionLabels[p]!;
+      if (l >= 0 && maskLabels[l]) {
+        shadowPixels++;
+        shadowVotes[p] = shadowVotes[p]! + 1;
+      }
+    }
+    if (shadowPixels > 0) seeing++;
+  });
+  const shadowMask = new Uint8Array(n);
+  const need = Math.floor(seeing / 2) + 1;
+  for (let p = 0; p < n; p++) shadowMask[p] = shadowVotes[p]! >= need ? 1 : 0;
+  return shadowMask;
+}
+
+/**
+ * The proposals for one mode of the shared β, from every member of the ensemble; the result's
+ * shadow mask is left empty, to be made from `labellings` if this result is the one reported.
+ */
 function proposalsForMode(
   mode: Consensus,
   members: readonly Segmentation[],
@@ -295,28 +340,21 @@ function proposalsForMode(
   geometry: AnalysisGeometry,
   clipThresholdLinear: number,
   opts: ProposePairsOptions,
-): PairProposals {
+): { result: PairProposals; labellings: MemberLabelling[] } {
   const { width, height } = a;
-  const n = width * height;
   const d = mode.step;
   const consensusBeta: Rgb = [Math.exp(-d[0]), Math.exp(-d[1]), Math.exp(-d[2])];
-  const shadowVotes = scratchU8('mode.shadowVotes', n).fill(0); // read only here
   const all: MemberProposal[] = [];
+  const labellings: MemberLabelling[] = [];
   let componentsWithoutLit = 0;
   let candidateCount = 0;
-  let seeing = 0;
   members.forEach((seg, k) => {
-    const found = memberProposals(seg, k, d, width, height, clipThresholdLinear, opts, shadowVotes);
+    const found = memberProposals(seg, k, d, width, height, clipThresholdLinear, opts);
     all.push(...found.proposals);
+    labellings.push(found.labelling);
     componentsWithoutLit += found.componentsWithoutLit;
     candidateCount += found.candidates;
-    if (found.shadowPixels > 0) seeing++;
   });
-  // The shadow mask is the majority, pixel by pixel, of the members that label any shadow for this
-  // β (one whose segmentation missed the shadow altogether has no say on where its edge runs).
-  const shadowMask = new Uint8Array(n);
-  const need = Math.floor(seeing / 2) + 1;
-  for (let p = 0; p < n; p++) shadowMask[p] = shadowVotes[p]! >= need ? 1 : 0;
   const combined = combineMemberProposals(all, members.length, a, logs.logY, consensusBeta, mode, opts);
   const proposals: PairProposal[] = combined.slice(0, opts.maxProposals).map((k, i) => ({
     ...k,
@@ -332,18 +370,20 @@ function proposalsForMode(
         : 'shadow and lit regions were found, but none large, clean and consistent enough to measure',
       geometry,
     );
-    result.shadowMask = shadowMask;
     result.consensusBeta = consensusBeta;
-    return result;
+    return { result, labellings };
   }
   const best = proposals[0]!;
   return {
-    status: 'ok',
-    reason: `${proposals.length} pair${proposals.length === 1 ? '' : 's'} proposed; the best has β ${best.beta.map((b) => b.toFixed(3)).join('/')} (confidence ${best.confidence.toFixed(2)})`,
-    proposals,
-    shadowMask,
-    analysis: geometry,
-    consensusBeta,
+    result: {
+      status: 'ok',
+      reason: `${proposals.length} pair${proposals.length === 1 ? '' : 's'} proposed; the best has β ${best.beta.map((b) => b.toFixed(3)).join('/')} (confidence ${best.confidence.toFixed(2)})`,
+      proposals,
+      shadowMask: new Uint8Array(0), // made by shadowMaskOf if this mode is reported
+      analysis: geometry,
+      consensusBeta,
+    },
+    labellings,
   };
 }
 
@@ -383,37 +423,46 @@ export function findPairs(
   // tried until one gives a proposal of confidence ≥ CONFIDENT, and otherwise the mode whose best
   // proposal is the most confident wins. A mode with no lit ground of its material beside its
   // "shadow" is no evidence against the next.
-  let refusal: PairProposals | null = null;
-  let chosen: PairProposals | null = null;
+  let refusal: { result: PairProposals; labellings: MemberLabelling[] | null } | null = null;
+  let chosen: { result: PairProposals; labellings: MemberLabelling[] } | null = null;
   for (const mode of modes) {
-    let result: PairProposals;
+    let tried: { result: PairProposals; labellings: MemberLabelling[] | null };
     const extent = mode.supportWeight / Math.max(1, validPixels);
     const betaY = Math.exp(logLuminance(-mode.step[0], -mode.step[1], -mode.step[2]));
     const [deep, faint] = SKY_ONLY_BETA_Y;
     const minExtent = MIN_SHADOW_EXTENT * Math.min(1, Math.max(0, (betaY - deep) / (faint - deep)));
     if (mode.supportWeight < MIN_SUPPORT_LENGTH) {
-      result = empty(
-        'no-shadow-found',
-        `the shadow-like boundaries share no β (the best agreeing outline is ${mode.supportWeight.toFixed(0)} px long, at least ${MIN_SUPPORT_LENGTH} needed)`,
-        geometry,
-      );
+      tried = {
+        result: empty(
+          'no-shadow-found',
+          `the shadow-like boundaries share no β (the best agreeing outline is ${mode.supportWeight.toFixed(0)} px long, at least ${MIN_SUPPORT_LENGTH} needed)`,
+          geometry,
+        ),
+        labellings: null,
+      };
     } else if (extent < minExtent) {
-      result = empty(
-        'no-shadow-found',
-        `the shadow-like steps that agree on one β (β_Y ${betaY.toFixed(2)}) stand on ${(100 * extent).toFixed(1)} % of the ground in view (at least ${(100 * minExtent).toFixed(1)} % needed): with the sun out, the shadows of the objects in view cover more; steps this faint and small are shading and sky-visibility changes at objects' feet`,
-        geometry,
-      );
+      tried = {
+        result: empty(
+          'no-shadow-found',
+          `the shadow-like steps that agree on one β (β_Y ${betaY.toFixed(2)}) stand on ${(100 * extent).toFixed(1)} % of the ground in view (at least ${(100 * minExtent).toFixed(1)} % needed): with the sun out, the shadows of the objects in view cover more; steps this faint and small are shading and sky-visibility changes at objects' feet`,
+          geometry,
+        ),
+        labellings: null,
+      };
     } else {
-      result = proposalsForMode(mode, members, a, logs, geometry, clipThresholdLinear, opts);
-      if (result.status === 'ok') {
-        if (!chosen || result.proposals[0]!.confidence > chosen.proposals[0]!.confidence) chosen = result;
-        if (chosen.proposals[0]!.confidence >= CONFIDENT) break;
+      const found = proposalsForMode(mode, members, a, logs, geometry, clipThresholdLinear, opts);
+      if (found.result.status === 'ok') {
+        if (!chosen || found.result.proposals[0]!.confidence > chosen.result.proposals[0]!.confidence)
+          chosen = found;
+        if (chosen.result.proposals[0]!.confidence >= CONFIDENT) break;
         continue;
       }
+      tried = found;
     }
     // The refusal reported is the densest mode's: the strongest evidence and why it failed.
-    refusal ??= result;
+    refusal ??= tried;
   }
-  if (chosen) return chosen;
-  return refusal!;
+  const reported = chosen ?? refusal!;
+  if (reported.labellings) reported.result.shadowMask = shadowMaskOf(members, reported.labellings, n);
+  return reported.result;
 }

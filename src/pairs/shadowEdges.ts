@@ -213,7 +213,7 @@ export interface Consensus {
  * lies within 1e-9 of r² (both are within a few ulp of the true value, so outside that band they
  * agree): the same answer as Math.hypot, at a fraction of its cost.
  */
-function hypotWithin(a: number, b: number, c: number, r: number, strict = false): boolean {
+export function hypotWithin(a: number, b: number, c: number, r: number, strict = false): boolean {
   const s2 = a * a + b * b + c * c;
   const r2 = r * r;
   if (s2 < r2 * (1 - 1e-9)) return true;

@@ -41,6 +41,8 @@ export interface SlicImage {
   latticeLabels: Int32Array;
   stack: Int32Array;
   stackX: Int32Array;
+  /** The span fill's seeds: at most one per pixel and one per span filled, so 2 per pixel. */
+  spanStack: Int32Array;
   members: Int32Array;
 }
 
@@ -81,6 +83,7 @@ export function slicImage(logRgb: Float32Array, valid: Uint8Array, width: number
     latticeLabels: scratchI32('slic.latticeLabels', m),
     stack: scratchI32('slic.stack', n),
     stackX: scratchI32('slic.stackX', n),
+    spanStack: scratchI32('slic.spanStack', 2 * n + 1),
     members: scratchI32('slic.members', n),
   };
 }
@@ -258,79 +261,146 @@ function updateCentres(
 /**
  * Splits every label into its 4-connected pieces and merges pieces smaller than `minSize` into the
  * neighbouring piece met first, so each superpixel is one connected region of a useful size.
- * A depth-first fill; the neighbours are visited in a fixed order (left, right, up, down), which
- * decides which neighbouring piece a small piece joins (the one seen last). Unrolled, with each
- * pixel's column kept on a second stack instead of a division: this runs for every pixel.
+ * Which neighbouring piece a small piece joins is the one a depth-first fill visiting the
+ * neighbours in a fixed order (left, right, up, down) sees last (fillDepthFirst). A piece's pixels
+ * do not depend on how it is filled, and only a small piece needs that order; so every piece is
+ * filled by spans (a row's run of its label at once, then the runs above and below it), and only
+ * a piece that turns out small is filled again depth first to find its neighbour. The pieces are
+ * numbered in the order their first pixel comes in the image, as before.
  */
 function relabelConnected(image: SlicImage, minSize: number): Superpixels {
-  const { labels, width, height, stack, stackX, members } = image;
+  const { labels, width, height, spanStack: stack, members } = image;
   const n = width * height;
   const out = scratchI32('slic.out', n).fill(-1); // read by the graph and the merge, then dropped
   let count = 0;
   for (let start = 0; start < n; start++) {
     const l = labels[start]!;
     if (l < 0 || out[start]! >= 0) continue;
+    // Span fill: each seed popped grows into its row's run of label l; the rows above and below
+    // that run get a seed at the start of each stretch of unfilled label-l pixels.
     let top = 1;
     let size = 0;
     stack[0] = start;
-    stackX[0] = start % width;
-    out[start] = count;
-    let adjacent = -1;
     while (top > 0) {
-      top--;
-      const p = stack[top]!;
-      const x = stackX[top]!;
-      members[size++] = p;
-      if (x > 0) {
-        const q = p - 1;
-        const oq = out[q]!;
-        if (labels[q] === l) {
-          if (oq < 0) {
-            out[q] = count;
-            stack[top] = q;
-            stackX[top++] = x - 1;
-          }
-        } else if (oq >= 0 && oq !== count) adjacent = oq;
+      const p = stack[--top]!;
+      if (out[p]! >= 0) continue;
+      const row = p - (p % width);
+      let x0 = p - row;
+      let x1 = x0;
+      while (x0 > 0 && labels[row + x0 - 1] === l && out[row + x0 - 1]! < 0) x0--;
+      while (x1 < width - 1 && labels[row + x1 + 1] === l && out[row + x1 + 1]! < 0) x1++;
+      for (let q = row + x0; q <= row + x1; q++) {
+        out[q] = count;
+        members[size++] = q;
       }
-      if (x < width - 1) {
-        const q = p + 1;
-        const oq = out[q]!;
-        if (labels[q] === l) {
-          if (oq < 0) {
-            out[q] = count;
-            stack[top] = q;
-            stackX[top++] = x + 1;
-          }
-        } else if (oq >= 0 && oq !== count) adjacent = oq;
-      }
-      if (p >= width) {
-        const q = p - width;
-        const oq = out[q]!;
-        if (labels[q] === l) {
-          if (oq < 0) {
-            out[q] = count;
-            stack[top] = q;
-            stackX[top++] = x;
-          }
-        } else if (oq >= 0 && oq !== count) adjacent = oq;
-      }
-      if (p + width < n) {
-        const q = p + width;
-        const oq = out[q]!;
-        if (labels[q] === l) {
-          if (oq < 0) {
-            out[q] = count;
-            stack[top] = q;
-            stackX[top++] = x;
-          }
-        } else if (oq >= 0 && oq !== count) adjacent = oq;
-      }
+      if (row > 0) top = seedRow(labels, out, stack, top, l, row - width + x0, row - width + x1);
+      if (row + width < n) top = seedRow(labels, out, stack, top, l, row + width + x0, row + width + x1);
     }
-    if (size < minSize && adjacent >= 0) {
-      for (let i = 0; i < size; i++) out[members[i]!] = adjacent;
+    if (size >= minSize) {
+      count++;
+      continue;
+    }
+    // A small piece: filled again depth first (the same pixels), to find the neighbour it joins.
+    for (let i = 0; i < size; i++) out[members[i]!] = -1;
+    const fill = fillDepthFirst(image, out, start, count);
+    if (fill.adjacent >= 0) {
+      for (let i = 0; i < fill.size; i++) out[members[i]!] = fill.adjacent;
     } else {
       count++;
     }
   }
   return { labels: out, count };
+}
+
+/** Pushes a seed for each stretch of unfilled pixels of label `l` in the row span [q0, q1]. */
+function seedRow(
+  labels: Int32Array,
+  out: Int32Array,
+  stack: Int32Array,
+  top: number,
+  l: number,
+  q0: number,
+  q1: number,
+): number {
+  let inside = false;
+  for (let q = q0; q <= q1; q++) {
+    const open = labels[q] === l && out[q]! < 0;
+    if (open && !inside) stack[top++] = q;
+    inside = open;
+  }
+  return top;
+}
+
+/**
+ * The piece of `start`'s label that holds `start`, filled with `count` depth first, the
+ * neighbours visited left, right, up, down; its pixels are left in `image.members`. `adjacent` is
+ * the last pixel's piece met outside it that was already numbered (−1: none). Unrolled, with each
+ * pixel's column kept on a second stack instead of a division.
+ */
+function fillDepthFirst(
+  image: SlicImage,
+  out: Int32Array,
+  start: number,
+  count: number,
+): { size: number; adjacent: number } {
+  const { labels, width, stack, stackX, members } = image;
+  const n = width * image.height;
+  const l = labels[start]!;
+  let top = 1;
+  let size = 0;
+  stack[0] = start;
+  stackX[0] = start % width;
+  out[start] = count;
+  let adjacent = -1;
+  while (top > 0) {
+    top--;
+    const p = stack[top]!;
+    const x = stackX[top]!;
+    members[size++] = p;
+    if (x > 0) {
+      const q = p - 1;
+      const oq = out[q]!;
+      if (labels[q] === l) {
+        if (oq < 0) {
+          out[q] = count;
+          stack[top] = q;
+          stackX[top++] = x - 1;
+        }
+      } else if (oq >= 0 && oq !== count) adjacent = oq;
+    }
+    if (x < width - 1) {
+      const q = p + 1;
+      const oq = out[q]!;
+      if (labels[q] === l) {
+        if (oq < 0) {
+          out[q] = count;
+          stack[top] = q;
+          stackX[top++] = x + 1;
+        }
+      } else if (oq >= 0 && oq !== count) adjacent = oq;
+    }
+    if (p >= width) {
+      const q = p - width;
+      const oq = out[q]!;
+      if (labels[q] === l) {
+        if (oq < 0) {
+          out[q] = count;
+          stack[top] = q;
+          stackX[top++] = x;
+        }
+      } else if (oq >= 0 && oq !== count) adjacent = oq;
+    }
+    if (p + width < n) {
+      const q = p + width;
+      const oq = out[q]!;
+      if (labels[q] === l) {
+        if (oq < 0) {
+          out[q] = count;
+          stack[top] = q;
+          stackX[top++] = x;
+        }
+      } else if (oq >= 0 && oq !== count) adjacent = oq;
+    }
+  }
+  return { size, adjacent };
 }

@@ -15,7 +15,7 @@ import type {
   ProposePairsOptions,
 } from './proposal.js';
 import { logLuminance, type RegionGraph } from './regionGraph.js';
-import { erodeClasses } from './regionMasks.js';
+import { erodeRegionClasses } from './regionMasks.js';
 import { scratchU8 } from './scratchBuffers.js';
 import { consensusModes, hypotWithin, type Consensus, type ShadowEdge } from './shadowEdges.js';
 import { labelEnergy, type LabelEnergy } from './labelEnergy.js';
@@ -252,18 +252,28 @@ function memberProposals(
   };
   if (large.length === 0) return result; // nothing to erode: no candidate is large enough
   // Per pixel: 2 shadow, 1 lit, 0 no measurement; the erosion of each class keeps pixels away
-  // from the shadow's outline (penumbra), from invalid pixels and from the image's edge.
-  const classOf = scratchU8('member.classOf', n); // scratch: read only here (scratchBuffers.ts)
-  const regionLabels = seg.labels;
-  for (let p = 0; p < n; p++) {
-    const l = regionLabels[p]!;
-    classOf[p] = l < 0 ? 0 : labels[l] ? 2 : 1;
+  // from the shadow's outline (penumbra), from invalid pixels and from the image's edge. Only the
+  // rows the large candidates' regions lie in are read (each region's pixels are in image order).
+  let rowFrom = height;
+  let rowTo = -1;
+  for (const cand of large) {
+    for (const regions of [cand.shadowRegions, cand.litRegions]) {
+      for (const r of regions) {
+        if (seg.offsets[r + 1]! === seg.offsets[r]!) continue;
+        rowFrom = Math.min(rowFrom, Math.floor(seg.pixels[seg.offsets[r]!]! / width));
+        rowTo = Math.max(rowTo, Math.floor(seg.pixels[seg.offsets[r + 1]! - 1]! / width));
+      }
+    }
   }
-  const interior = erodeClasses(
-    classOf,
+  // Scratch (scratchBuffers.ts): read only here, and only within the rows asked for.
+  const interior = erodeRegionClasses(
+    seg.labels,
+    labels,
     width,
     height,
     opts.erosionPx,
+    rowFrom,
+    rowTo,
     scratchU8('member.interior', n),
     scratchU8('member.erosionRows', n),
   );
@@ -275,7 +285,7 @@ function memberProposals(
     for (const r of regions) {
       for (let k = seg.offsets[r]!; k < seg.offsets[r + 1]!; k++) {
         const p = seg.pixels[k]!;
-        if (interior[p] && classOf[p] === cls) out[count++] = p;
+        if (interior[p] === cls) out[count++] = p;
       }
     }
     return out.subarray(0, count);

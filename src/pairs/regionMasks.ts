@@ -45,57 +45,80 @@ export function erode(mask: Uint8Array, width: number, height: number, radiusPx:
 }
 
 /**
- * Both erosions of a two-class labelling at once: `classOf` is 0 (no measurement), 1 or 2 per
- * pixel, and a pixel is kept (1) when every pixel within `radiusPx` (Chebyshev) has its class and
- * lies inside the image — the same as `erode` of its class's mask, in one pair of passes instead
- * of two. Rows first: a run of one class keeps its pixels r or more from both of its ends; then
- * columns, walked row by row with one run counter per column (a run of pixels that passed the
- * row test with one class): a run 2r + 1 long keeps its pixel r rows up. `out` and `scratch`
- * (classOf.length each) may be passed in to be reused; `out` is returned.
+ * Both erosions of a two-class labelling of regions at once: a pixel's class is 0 (no
+ * measurement: region −1), 2 (its region is shadow, `shadowOfRegion`) or 1, and a pixel is kept,
+ * with its class as its value, when every pixel within `radiusPx` (Chebyshev) has its class and
+ * lies inside the image — the same as `erode` of its class's mask. Rows first: a run of one class
+ * keeps its pixels r or more from both of its ends (written as the class); then columns, walked
+ * row by row with one run counter per column (a run of one class that passed the row test): a run
+ * 2r + 1 long keeps its pixel r rows up. Only rows `rowFrom`…`rowTo` are asked for: the passes run
+ * over them and r rows either side, and rows outside them are left undefined in `out`. The class
+ * is read from the region labels as the runs are walked, so no per-pixel class image is made.
+ * `out` and `scratch` (regionLabels.length each) may be passed in to be reused; `out` is returned.
  */
-export function erodeClasses(
-  classOf: Uint8Array,
+export function erodeRegionClasses(
+  regionLabels: Int32Array,
+  shadowOfRegion: Uint8Array,
   width: number,
   height: number,
   radiusPx: number,
-  out: Uint8Array = new Uint8Array(classOf.length),
-  scratch: Uint8Array = new Uint8Array(classOf.length),
+  rowFrom = 0,
+  rowTo = height - 1,
+  out: Uint8Array = new Uint8Array(regionLabels.length),
+  scratch: Uint8Array = new Uint8Array(regionLabels.length),
 ): Uint8Array {
   const r = Math.round(radiusPx);
+  const y0 = Math.max(0, rowFrom - Math.max(0, r));
+  const y1 = Math.min(height - 1, rowTo + Math.max(0, r));
+  if (y1 < y0) return out;
+  const lo = y0 * width;
+  const hi = (y1 + 1) * width;
   if (r <= 0) {
-    for (let p = 0; p < out.length; p++) out[p] = classOf[p] ? 1 : 0;
+    for (let p = lo; p < hi; p++) {
+      const l = regionLabels[p]!;
+      out[p] = l < 0 ? 0 : shadowOfRegion[l] ? 2 : 1;
+    }
     return out;
   }
-  out.fill(0);
+  out.fill(0, lo, hi);
   const rowPass = scratch;
-  rowPass.fill(0);
-  for (let y = 0; y < height; y++) {
-    const row = y * width;
+  rowPass.fill(0, lo, hi);
+  for (let row = lo; row < hi; row += width) {
     let x = 0;
     while (x < width) {
-      const c = classOf[row + x]!;
+      let l = regionLabels[row + x]!;
+      const c = l < 0 ? 0 : shadowOfRegion[l] ? 2 : 1;
       let end = x + 1;
-      while (end < width && classOf[row + end] === c) end++;
-      if (c !== 0) for (let k = x + r; k < end - r; k++) rowPass[row + k] = 1;
+      // The run goes on through every label of the same class (a new label is looked up once).
+      for (; end < width; end++) {
+        const next = regionLabels[row + end]!;
+        if (next === l) continue;
+        if ((next < 0 ? 0 : shadowOfRegion[next] ? 2 : 1) !== c) break;
+        l = next;
+      }
+      if (c !== 0 && end - x > 2 * r) rowPass.fill(c, row + x + r, row + end - r);
       x = end;
     }
   }
   const runLength = new Int32Array(width);
   const runClass = new Uint8Array(width);
   const span = 2 * r + 1;
-  for (let y = 0, p = 0; y < height; y++) {
-    for (let x = 0; x < width; x++, p++) {
-      if (!rowPass[p]) {
+  const up = r * width;
+  for (let row = lo; row < hi; row += width) {
+    for (let x = 0, p = row; x < width; x++, p++) {
+      const c = rowPass[p]!;
+      if (c === 0) {
         runLength[x] = 0;
         continue;
       }
-      const c = classOf[p]!;
-      if (runLength[x]! > 0 && runClass[x] === c) runLength[x] = runLength[x]! + 1;
+      let run = runLength[x]!;
+      if (run > 0 && runClass[x] === c) run++;
       else {
-        runLength[x] = 1;
+        run = 1;
         runClass[x] = c;
       }
-      if (runLength[x]! >= span) out[p - r * width] = 1;
+      runLength[x] = run;
+      if (run >= span) out[p - up] = c;
     }
   }
   return out;

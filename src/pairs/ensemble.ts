@@ -156,11 +156,18 @@ function add(cluster: Cluster, m: MemberProposal): void {
 function agreed(u: PixelUnion, need: number, minPx: number): Uint32Array {
   const { bits, lo, hi } = u;
   const picked = scratchI32('vote.picked', bits.length);
+  // Four pixels' bits at a time, to pass over the span's empty stretches quickly.
+  const words = new Uint32Array(bits.buffer, bits.byteOffset, bits.length >> 2);
   const pick = (k: number) => {
     let count = 0;
-    for (let p = lo; p <= hi; p++) {
+    for (let p = lo; p <= hi;) {
+      if ((p & 3) === 0 && p + 3 <= hi && words[p >> 2] === 0) {
+        p += 4;
+        continue;
+      }
       const b = bits[p]!;
       if (b && popcount(b) >= k) picked[count++] = p;
+      p++;
     }
     return Uint32Array.from(picked.subarray(0, count));
   };

@@ -26,6 +26,9 @@ export interface LabelEnergy {
   readonly truncation2: number;
 }
 
+/** Each graph's regions by size, smallest first (ties in index order: the sort is stable). */
+const orderBySize = new WeakMap<RegionGraph, readonly number[]>();
+
 export function labelEnergy(
   graph: RegionGraph,
   consensusStep: readonly [number, number, number],
@@ -53,7 +56,12 @@ export function labelEnergy(
   // Small regions first: a speck's label should follow its surroundings before the large region
   // around it weighs the speck's boundary (else a shadow region with texture specks still labelled
   // lit inside it would flip to lit first).
-  const order = Array.from(size.keys()).sort((p, q) => size[p]! - size[q]!);
+  // The order depends on the graph alone, and every β* mode tried labels the same graphs.
+  let order = orderBySize.get(graph);
+  if (!order) {
+    order = Array.from(size.keys()).sort((p, q) => size[p]! - size[q]!);
+    orderBySize.set(graph, order);
+  }
   const truncation2 = truncationLog * truncationLog;
   const cost = (a: number, xa: number, b: number, xb: number) => {
     let s = 0;

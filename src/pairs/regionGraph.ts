@@ -49,7 +49,8 @@ class PairCounter {
     this.slots = new Int32Array(capacity).fill(-1);
     this.mask = capacity - 1;
   }
-  add(key: number): void {
+  /** Counts one more of `key`; returns its index (stable: the pairs' first-seen order). */
+  add(key: number): number {
     const { slots, mask } = this;
     let h = Math.imul(key | 0, 0x9e3779b1) >>> 0;
     for (;;) {
@@ -58,7 +59,7 @@ class PairCounter {
       if (i < 0) break;
       if (this.keys[i] === key) {
         this.counts[i] = this.counts[i]! + 1;
-        return;
+        return i;
       }
       h = slot + 1;
     }
@@ -70,10 +71,16 @@ class PairCounter {
       counts.set(this.counts);
       this.counts = counts;
     }
-    this.keys[this.size] = key;
-    this.counts[this.size] = 1;
-    slots[h & mask] = this.size++;
+    const index = this.size++;
+    this.keys[index] = key;
+    this.counts[index] = 1;
+    slots[h & mask] = index;
     if (2 * this.size > slots.length) this.rehash();
+    return index;
+  }
+  /** Counts one more of the pair at `index` (one `add` returned), without looking it up. */
+  again(index: number): void {
+    this.counts[index] = this.counts[index]! + 1;
   }
   private rehash(): void {
     const slots = new Int32Array(2 * this.slots.length).fill(-1);
@@ -134,6 +141,10 @@ export function regionGraph(
       let inCount = inner[l]!;
       let syIn = sumYIn[l]!;
       let sy2In = sumY2In[l]!;
+      // Along a run the region below changes seldom: the pair last counted below is counted
+      // again without a lookup (the same counts, in the same first-seen order).
+      let lastDown = -1;
+      let lastDownIndex = -1;
       for (let xx = x, p = row + x; xx < end; xx++, p++) {
         s0 += logRgb[p * 3]!;
         s1 += logRgb[p * 3 + 1]!;
@@ -143,7 +154,13 @@ export function regionGraph(
           if (right >= 0) adjacency.add(l < right ? l * count + right : right * count + l);
         }
         const down = p + width < n ? labels[p + width]! : -1;
-        if (down >= 0 && down !== l) adjacency.add(l < down ? l * count + down : down * count + l);
+        if (down >= 0 && down !== l) {
+          if (down === lastDown) adjacency.again(lastDownIndex);
+          else {
+            lastDownIndex = adjacency.add(l < down ? l * count + down : down * count + l);
+            lastDown = down;
+          }
+        }
         if (!withTexture) continue;
         const ly = logY[p]!;
         sy += ly;

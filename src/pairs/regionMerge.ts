@@ -45,17 +45,18 @@ export function mergeRegions(
     return Math.sqrt(s);
   };
   // The boundaries by increasing step, ties in index order (as a stable sort of them would).
+  // Only those below the threshold are sorted: the walk stops at the first one above it.
   const e0 = edgeA.length;
   const step = new Float64Array(e0);
-  const order = new Int32Array(e0);
+  const below = new Int32Array(e0);
+  let nBelow = 0;
   for (let e = 0; e < e0; e++) {
     step[e] = distance(edgeA[e]!, edgeB[e]!);
-    order[e] = e;
+    if (step[e]! < maxStepLog) below[nBelow++] = e;
   }
-  order.sort((p, q) => step[p]! - step[q]! || p - q);
-  for (let k = 0; k < e0; k++) {
+  const order = below.subarray(0, nBelow).sort((p, q) => step[p]! - step[q]! || p - q);
+  for (let k = 0; k < nBelow; k++) {
     const e = order[k]!;
-    if (step[e]! >= maxStepLog) break;
     const a = find(edgeA[e]!);
     const b = find(edgeB[e]!);
     if (a === b || !(n[a]! > 0 && n[b]! > 0) || distance(a, b) >= maxStepLog) continue;

@@ -39,13 +39,14 @@ export interface Segmentation {
   pixels: Uint32Array;
 }
 
-function regionPixels(labels: Int32Array, count: number): { offsets: Int32Array; pixels: Uint32Array } {
+/** @param size pixels per region (the region graph's sizes: they are the counts of each label) */
+function regionPixels(
+  labels: Int32Array,
+  count: number,
+  size: Int32Array,
+): { offsets: Int32Array; pixels: Uint32Array } {
   const offsets = new Int32Array(count + 1);
-  for (let p = 0; p < labels.length; p++) {
-    const l = labels[p]!;
-    if (l >= 0) offsets[l + 1] = offsets[l + 1]! + 1;
-  }
-  for (let r = 0; r < count; r++) offsets[r + 1] = offsets[r + 1]! + offsets[r]!;
+  for (let r = 0; r < count; r++) offsets[r + 1] = offsets[r]! + size[r]!;
   const fill = offsets.slice(0, count);
   const pixels = new Uint32Array(offsets[count]!);
   for (let p = 0; p < labels.length; p++) {
@@ -76,5 +77,5 @@ export function segment(
   const merged = mergeRegions(spGraph, sp.labels, MERGE_STEP_LOG);
   const graph = regionGraph(merged.labels, merged.count, logs.raw, width, height, logs.logY);
   const edges = shadowLikeEdges(graph, MIN_EDGE_REGION_PX, MAX_PENUMBRA_PX * (analysisMaxSidePx / 320));
-  return { labels: merged.labels, graph, edges, ...regionPixels(merged.labels, graph.count) };
+  return { labels: merged.labels, graph, edges, ...regionPixels(merged.labels, graph.count, graph.size) };
 }

@@ -118,6 +118,14 @@ export function regionGraph(
   const sumYIn = new Float64Array(count);
   const sumY2In = new Float64Array(count);
   const adjacency = new PairCounter(8 * count);
+  // Per region, the pair it was last counted in to its right and below, and that pair's index: a
+  // boundary runs on from row to row and along a run, so most boundary pixels meet the pair they
+  // met last, which is then counted again without a lookup (the same counts, in the same
+  // first-seen order: only a pair already seen is counted this way).
+  const lastRight = new Int32Array(count).fill(-1);
+  const lastRightIndex = new Int32Array(count);
+  const lastDown = new Int32Array(count).fill(-1);
+  const lastDownIndex = new Int32Array(count);
   const n = width * height;
   // Row by row in runs of one label: a run's sums stay in locals, taking the same additions in
   // the same order as one pixel at a time (so the same bits), without a store and a reload per
@@ -141,24 +149,26 @@ export function regionGraph(
       let inCount = inner[l]!;
       let syIn = sumYIn[l]!;
       let sy2In = sumY2In[l]!;
-      // Along a run the region below changes seldom: the pair last counted below is counted
-      // again without a lookup (the same counts, in the same first-seen order).
-      let lastDown = -1;
-      let lastDownIndex = -1;
       for (let xx = x, p = row + x; xx < end; xx++, p++) {
         s0 += logRgb[p * 3]!;
         s1 += logRgb[p * 3 + 1]!;
         s2 += logRgb[p * 3 + 2]!;
         if (xx === end - 1 && end < width) {
           const right = labels[p + 1]!;
-          if (right >= 0) adjacency.add(l < right ? l * count + right : right * count + l);
+          if (right >= 0) {
+            if (right === lastRight[l]) adjacency.again(lastRightIndex[l]!);
+            else {
+              lastRightIndex[l] = adjacency.add(l < right ? l * count + right : right * count + l);
+              lastRight[l] = right;
+            }
+          }
         }
         const down = p + width < n ? labels[p + width]! : -1;
         if (down >= 0 && down !== l) {
-          if (down === lastDown) adjacency.again(lastDownIndex);
+          if (down === lastDown[l]) adjacency.again(lastDownIndex[l]!);
           else {
-            lastDownIndex = adjacency.add(l < down ? l * count + down : down * count + l);
-            lastDown = down;
+            lastDownIndex[l] = adjacency.add(l < down ? l * count + down : down * count + l);
+            lastDown[l] = down;
           }
         }
         if (!withTexture) continue;

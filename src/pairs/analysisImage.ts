@@ -28,6 +28,11 @@ export interface AnalysisImage {
   flag: Uint8Array;
 }
 
+/** Below the clip level and above −∞ in every channel: finite and unclipped (NaN fails). */
+function plain(r: number, g: number, b: number, clip: number): boolean {
+  return r < clip && g < clip && b < clip && r > -Infinity && g > -Infinity && b > -Infinity;
+}
+
 export function analysisBlockPx(width: number, height: number, maxSidePx: number): number {
   return Math.max(1, Math.ceil(Math.max(width, height) / maxSidePx));
 }
@@ -60,34 +65,62 @@ export function makeAnalysisImage(
       let bl = 0;
       let n = 0;
       let f = PIXEL_VALID;
-      for (let y = ay * b; y < y1 && f === PIXEL_VALID; y++) {
-        for (let x = ax * b, o = (y * fw + ax * b) * 3; x < x1; x++, o += 3) {
-          const pr = data[o]!;
-          const pg = data[o + 1]!;
-          const pb = data[o + 2]!;
-          // The common case first: below the clip level and above −∞ is finite and unclipped
-          // (NaN fails every comparison); anything else is sorted out by the tests after it.
-          if (pr < clip && pg < clip && pb < clip && pr > -Infinity && pg > -Infinity && pb > -Infinity) {
+      // A whole 2 × 2 block (the common case: 640 px → 320) of four pixels below the clip level
+      // and above −∞ is summed unrolled, in the order the loop below would add them; any other
+      // block goes through the loop, which also sorts out why a pixel is no measurement.
+      const o = (ay * b * fw + ax * b) * 3;
+      const o2 = o + fw * 3;
+      if (
+        b === 2 &&
+        x1 - ax * b === 2 &&
+        y1 - ay * b === 2 &&
+        plain(data[o]!, data[o + 1]!, data[o + 2]!, clip) &&
+        plain(data[o + 3]!, data[o + 4]!, data[o + 5]!, clip) &&
+        plain(data[o2]!, data[o2 + 1]!, data[o2 + 2]!, clip) &&
+        plain(data[o2 + 3]!, data[o2 + 4]!, data[o2 + 5]!, clip)
+      ) {
+        r += data[o]!;
+        g += data[o + 1]!;
+        bl += data[o + 2]!;
+        r += data[o + 3]!;
+        g += data[o + 4]!;
+        bl += data[o + 5]!;
+        r += data[o2]!;
+        g += data[o2 + 1]!;
+        bl += data[o2 + 2]!;
+        r += data[o2 + 3]!;
+        g += data[o2 + 4]!;
+        bl += data[o2 + 5]!;
+        n = 4;
+      } else
+        for (let y = ay * b; y < y1 && f === PIXEL_VALID; y++) {
+          for (let x = ax * b, o = (y * fw + ax * b) * 3; x < x1; x++, o += 3) {
+            const pr = data[o]!;
+            const pg = data[o + 1]!;
+            const pb = data[o + 2]!;
+            // The common case first: below the clip level and above −∞ is finite and unclipped
+            // (NaN fails every comparison); anything else is sorted out by the tests after it.
+            if (plain(pr, pg, pb, clip)) {
+              r += pr;
+              g += pg;
+              bl += pb;
+              n++;
+              continue;
+            }
+            if (!(Number.isFinite(pr) && Number.isFinite(pg) && Number.isFinite(pb))) {
+              f = PIXEL_NON_FINITE;
+              break;
+            }
+            if (pr >= clip || pg >= clip || pb >= clip) {
+              f = PIXEL_CLIPPED;
+              break;
+            }
             r += pr;
             g += pg;
             bl += pb;
             n++;
-            continue;
           }
-          if (!(Number.isFinite(pr) && Number.isFinite(pg) && Number.isFinite(pb))) {
-            f = PIXEL_NON_FINITE;
-            break;
-          }
-          if (pr >= clip || pg >= clip || pb >= clip) {
-            f = PIXEL_CLIPPED;
-            break;
-          }
-          r += pr;
-          g += pg;
-          bl += pb;
-          n++;
         }
-      }
       const a = ay * width + ax;
       if (f === PIXEL_VALID) {
         r /= n;

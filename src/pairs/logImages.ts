@@ -61,9 +61,21 @@ function blur121(
         g += src[q + 1]!;
         b += src[q + 2]!;
       }
-      out[o] = r / w;
-      out[o + 1] = g / w;
-      out[o + 2] = b / w;
+      // Dividing by 4 or 2 is multiplying by 0.25 or 0.5, exactly (a power of two): the common
+      // cases skip the division.
+      if (w === 4) {
+        out[o] = r * 0.25;
+        out[o + 1] = g * 0.25;
+        out[o + 2] = b * 0.25;
+      } else if (w === 2) {
+        out[o] = r * 0.5;
+        out[o + 1] = g * 0.5;
+        out[o + 2] = b * 0.5;
+      } else {
+        out[o] = r / w;
+        out[o + 1] = g / w;
+        out[o + 2] = b / w;
+      }
     }
   }
 }

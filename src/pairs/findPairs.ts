@@ -409,8 +409,8 @@ export function findPairs(
   const valid = new Uint8Array(n);
   for (let p = 0; p < n; p++) valid[p] = a.flag[p] === PIXEL_VALID && (!groundOnly || groundOnly[p]) ? 1 : 0;
   const logs = logImages(a, valid, opts.nearBlackLinear);
-  const members = ENSEMBLE_SEED_OFFSETS.map((offset) =>
-    segment(logs, width, height, offset, opts.analysisMaxSidePx),
+  const members = ENSEMBLE_SEED_OFFSETS.map((offset, k) =>
+    segment(logs, width, height, offset, opts.analysisMaxSidePx, k),
   );
   // One pool of votes: each member's boundaries at 1/K of their weight, so the pooled weights are
   // on the scale of one segmentation's (the extent test below reads them as pixel counts).

@@ -26,6 +26,9 @@ export interface LabelEnergy {
   readonly truncation2: number;
 }
 
+/** The `through` list of every region that meets no supported pair through a strip. */
+const NONE_THROUGH: { b: number; w: number }[] = [];
+
 /** Each graph's regions by size, smallest first (ties in index order: the sort is stable). */
 const orderBySize = new WeakMap<RegionGraph, readonly number[]>();
 
@@ -47,11 +50,15 @@ export function labelEnergy(
   }
   // The supported pairs that meet through a penumbra strip are boundaries of the energy too: the
   // strip's in-between values would otherwise cut the shadow's inside off from its lit ground.
-  const through: { b: number; w: number }[][] = Array.from({ length: count }, () => []);
+  // Few regions have such a pair: the others share one empty list (never written to).
+  const through: { b: number; w: number }[][] = new Array<{ b: number; w: number }[]>(count).fill(
+    NONE_THROUGH,
+  );
+  const own = (r: number) => (through[r] === NONE_THROUGH ? (through[r] = []) : through[r]!);
   for (const e of supportedEdges) {
     if (!(e.throughOutline > 0)) continue;
-    through[e.dark]!.push({ b: e.bright, w: e.throughOutline });
-    through[e.bright]!.push({ b: e.dark, w: e.throughOutline });
+    own(e.dark).push({ b: e.bright, w: e.throughOutline });
+    own(e.bright).push({ b: e.dark, w: e.throughOutline });
   }
   // Small regions first: a speck's label should follow its surroundings before the large region
   // around it weighs the speck's boundary (else a shadow region with texture specks still labelled

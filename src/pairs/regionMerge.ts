@@ -15,10 +15,12 @@
  */
 import type { RegionGraph } from './regionGraph.js';
 
+/** @param out where the region labels are written (spLabels.length), by default a new array */
 export function mergeRegions(
   graph: RegionGraph,
   spLabels: Int32Array,
   maxStepLog: number,
+  out: Int32Array = new Int32Array(spLabels.length),
 ): { labels: Int32Array; count: number } {
   const { count, meanLog: m, size, edgeA, edgeB } = graph;
   const parent = new Int32Array(count);
@@ -70,7 +72,7 @@ export function mergeRegions(
   for (let i = 0; i < count; i++) rootOf[i] = find(i);
   const newId = new Int32Array(count).fill(-1);
   let next = 0;
-  const labels = new Int32Array(spLabels.length);
+  const labels = out;
   for (let p = 0; p < spLabels.length; p++) {
     const l = spLabels[p]!;
     if (l < 0) {

@@ -120,11 +120,14 @@ export function shadowLikeEdges(
   const { meanLog: m, textureLog, size, count, edgeA, edgeB, edgeLength, edgesOf } = graph;
   const minStepY = -Math.log(limits.maxBetaY);
   const maxStepY = -Math.log(limits.minBetaY);
+  const maxTextureLog = Math.log(limits.maxTextureRatio);
   const logY = new Float64Array(count);
   for (let i = 0; i < count; i++) logY[i] = logLuminance(m[i * 3]!, m[i * 3 + 1]!, m[i * 3 + 2]!);
   const test = (a: number, b: number, via: number, weight: number): ShadowEdge | null => {
     if (size[a]! < minRegionPx || size[b]! < minRegionPx) return null;
-    const [dark, bright] = logY[a]! < logY[b]! ? [a, b] : [b, a];
+    const aDarker = logY[a]! < logY[b]!;
+    const dark = aDarker ? a : b;
+    const bright = aDarker ? b : a;
     const stepY = logY[bright]! - logY[dark]!;
     if (stepY > maxStepY) return null;
     const step: [number, number, number] = [0, 0, 0];
@@ -145,7 +148,7 @@ export function shadowLikeEdges(
     );
     const ta = Math.max(textureLog[a]!, limits.textureFloorLog);
     const tb = Math.max(textureLog[b]!, limits.textureFloorLog);
-    pass *= passBelow(Math.abs(Math.log(ta / tb)), Math.log(limits.maxTextureRatio), RAMP.textureLog);
+    pass *= passBelow(Math.abs(Math.log(ta / tb)), maxTextureLog, RAMP.textureLog);
     if (!(pass > 0)) return null;
     const throughOutline = via < 0 ? 0 : weight;
     return {
@@ -253,12 +256,14 @@ export function consensusModes(
     wt[i] = edge.weight;
   }
   // The edges that can fall inside the kernel's cut while the point stays within half a bandwidth
-  // of where the list was made (those within cut + a bandwidth of it), in index order: the sums
+  // of where the list was made (those within cut + half a bandwidth of it), in index order: the sums
   // over them are the sums over all edges, term for term, without a pass over every edge.
   const near = new Int32Array(ne);
   let nearCount = 0;
-  const reach2 = (3 * bandwidthLog + bandwidthLog) ** 2;
+  // An edge within the cut of a point within `stay` of the list's centre is within cut + stay of
+  // that centre (the triangle inequality; the margin of 1e-6 covers the rounding of the squares).
   const stay2 = (0.5 * bandwidthLog) ** 2;
+  const reach2 = (3 * bandwidthLog + 0.5 * bandwidthLog) ** 2 * (1 + 1e-6);
   let n0 = NaN;
   let n1 = NaN;
   let n2 = NaN;

@@ -5,11 +5,12 @@
  * src/pairsBaseline… (never committed), named by the folder:
  *   mkdir -p src/pairsBaseline && git archive REV src/pairs | tar -x --strip-components=2 -C src/pairsBaseline
  *   mkdir -p src/pairsBaseline-single && git archive REV2 src/pairs | tar -x … -C src/pairsBaseline-single
- *   node --import tsx bench/auto/speed.ts [reps]
+ *   node --import tsx bench/auto/speed.ts [reps] [--blocked]
  * Prints medians of process.cpuUsage (user + system) and of wall time per call, and each version's
  * median CPU over the current one's. Without such a folder only the current version is timed.
  */
 import { existsSync, readdirSync } from 'node:fs';
+import { loadavg } from 'node:os';
 import type { proposePairs as ProposePairs } from '../../src/pairs/proposePairs.js';
 import { proposePairs } from '../../src/pairs/proposePairs.js';
 import { loadPairs } from '../real-shadows/realShadows.js';
@@ -26,6 +27,11 @@ for (const dir of readdirSync(srcDir)
 runs.current = proposePairs;
 
 const reps = Number(process.argv[2] ?? 5);
+// --blocked: each version runs the 19 images in a block of its own (versions alternating block by
+// block) instead of alternating call by call, so a call finds the caches as the same version's
+// previous call left them, as in the app's worker, where one version runs alone.
+const blocked = process.argv.includes('--blocked');
+const loadBefore = loadavg()[0]!;
 const median = (xs: number[]) => [...xs].sort((a, b) => a - b)[xs.length >> 1]!;
 const pairs = await loadPairs();
 const cpu: Record<string, number[]> = {};
@@ -35,19 +41,25 @@ for (const name of Object.keys(runs)) {
   wall[name] = [];
 }
 for (const pair of pairs) for (const f of Object.values(runs)) f({ image: pair.shadow }); // warm-up
+const timeCall = (name: string, f: typeof ProposePairs, pair: (typeof pairs)[number]) => {
+  const c0 = process.cpuUsage();
+  const t0 = performance.now();
+  f({ image: pair.shadow });
+  wall[name]!.push(performance.now() - t0);
+  const c = process.cpuUsage(c0);
+  cpu[name]!.push((c.user + c.system) / 1000);
+};
 for (let r = 0; r < reps; r++) {
-  for (const pair of pairs) {
-    for (const [name, f] of Object.entries(runs)) {
-      const c0 = process.cpuUsage();
-      const t0 = performance.now();
-      f({ image: pair.shadow });
-      wall[name]!.push(performance.now() - t0);
-      const c = process.cpuUsage(c0);
-      cpu[name]!.push((c.user + c.system) / 1000);
-    }
+  if (blocked) {
+    for (const [name, f] of Object.entries(runs)) for (const pair of pairs) timeCall(name, f, pair);
+  } else {
+    for (const pair of pairs) for (const [name, f] of Object.entries(runs)) timeCall(name, f, pair);
   }
 }
 const currentCpu = median(cpu.current!);
+console.log(
+  `${blocked ? 'blocked (each version 19 images at a time)' : 'interleaved call by call'}, load average ${loadBefore.toFixed(1)} before, ${loadavg()[0]!.toFixed(1)} after`,
+);
 for (const name of Object.keys(runs))
   console.log(
     `${name}: median CPU ${median(cpu[name]!).toFixed(1)} ms, median wall ${median(wall[name]!).toFixed(1)} ms (${cpu[name]!.length} runs), CPU ratio to current ${(median(cpu[name]!) / currentCpu).toFixed(2)}`,

@@ -23,7 +23,12 @@ import { shadowLabels } from './shadowLabels.js';
 import { blockMoves } from './labelBlocks.js';
 import { logImages, type LogImages } from './logImages.js';
 import { segment, type Segmentation } from './segmentation.js';
-import { combineMemberProposals, proposedRegion, type MemberProposal } from './ensemble.js';
+import {
+  combineMemberProposals,
+  proposedRegion,
+  type CombinedProposal,
+  type MemberProposal,
+} from './ensemble.js';
 
 /**
  * The SLIC seed grid's phases of the ensemble, fractions of the seed spacing: the cell centres
@@ -339,8 +344,9 @@ function shadowMaskOf(
 }
 
 /**
- * The proposals for one mode of the shared β, from every member of the ensemble; the result's
- * shadow mask is left empty, to be made from `labellings` if this result is the one reported.
+ * The proposals for one mode of the shared β, from every member of the ensemble. What only the
+ * reported result needs is left for `report` to make: its shadow mask (from `labellings`) and its
+ * proposals' boxes and outlines at full resolution (from `pairs`, best first).
  */
 function proposalsForMode(
   mode: Consensus,
@@ -350,7 +356,7 @@ function proposalsForMode(
   geometry: AnalysisGeometry,
   clipThresholdLinear: number,
   opts: ProposePairsOptions,
-): { result: PairProposals; labellings: MemberLabelling[] } {
+): ModeResult {
   const { width, height } = a;
   const d = mode.step;
   const consensusBeta: Rgb = [Math.exp(-d[0]), Math.exp(-d[1]), Math.exp(-d[2])];
@@ -366,13 +372,8 @@ function proposalsForMode(
     candidateCount += found.candidates;
   });
   const combined = combineMemberProposals(all, members.length, a, logs.logY, consensusBeta, mode, opts);
-  const proposals: PairProposal[] = combined.slice(0, opts.maxProposals).map((k, i) => ({
-    ...k,
-    id: `auto-${i + 1}`,
-    shadow: proposedRegion(k.shadow, geometry),
-    lit: proposedRegion(k.lit, geometry),
-  }));
-  if (proposals.length === 0) {
+  const pairs = combined.slice(0, opts.maxProposals);
+  if (pairs.length === 0) {
     const result = empty(
       'no-matching-lit-ground',
       candidateCount === 0
@@ -381,20 +382,47 @@ function proposalsForMode(
       geometry,
     );
     result.consensusBeta = consensusBeta;
-    return { result, labellings };
+    return { result, labellings, pairs };
   }
-  const best = proposals[0]!;
+  const best = pairs[0]!;
   return {
     result: {
       status: 'ok',
-      reason: `${proposals.length} pair${proposals.length === 1 ? '' : 's'} proposed; the best has β ${best.beta.map((b) => b.toFixed(3)).join('/')} (confidence ${best.confidence.toFixed(2)})`,
-      proposals,
-      shadowMask: new Uint8Array(0), // made by shadowMaskOf if this mode is reported
+      reason: `${pairs.length} pair${pairs.length === 1 ? '' : 's'} proposed; the best has β ${best.beta.map((b) => b.toFixed(3)).join('/')} (confidence ${best.confidence.toFixed(2)})`,
+      proposals: [], // made by report if this mode is reported
+      shadowMask: new Uint8Array(0), // likewise
       analysis: geometry,
       consensusBeta,
     },
     labellings,
+    pairs,
   };
+}
+
+/** A mode's result, and what its report needs (proposalsForMode); a refusal before it: none. */
+interface ModeResult {
+  result: PairProposals;
+  labellings: MemberLabelling[] | null;
+  pairs: CombinedProposal[];
+}
+
+/** The reported mode's result completed: its proposals' regions and its shadow mask. */
+function report(
+  reported: ModeResult,
+  members: readonly Segmentation[],
+  geometry: AnalysisGeometry,
+): PairProposals {
+  const { result, labellings, pairs } = reported;
+  if (pairs.length > 0) {
+    result.proposals = pairs.map((k, i): PairProposal => ({
+      ...k,
+      id: `auto-${i + 1}`,
+      shadow: proposedRegion(k.shadow, geometry),
+      lit: proposedRegion(k.lit, geometry),
+    }));
+  }
+  if (labellings) result.shadowMask = shadowMaskOf(members, labellings, geometry.width * geometry.height);
+  return result;
 }
 
 export function findPairs(
@@ -433,10 +461,10 @@ export function findPairs(
   // tried until one gives a proposal of confidence ≥ CONFIDENT, and otherwise the mode whose best
   // proposal is the most confident wins. A mode with no lit ground of its material beside its
   // "shadow" is no evidence against the next.
-  let refusal: { result: PairProposals; labellings: MemberLabelling[] | null } | null = null;
-  let chosen: { result: PairProposals; labellings: MemberLabelling[] } | null = null;
+  let refusal: ModeResult | null = null;
+  let chosen: ModeResult | null = null;
   for (const mode of modes) {
-    let tried: { result: PairProposals; labellings: MemberLabelling[] | null };
+    let tried: ModeResult;
     const extent = mode.supportWeight / Math.max(1, validPixels);
     const betaY = Math.exp(logLuminance(-mode.step[0], -mode.step[1], -mode.step[2]));
     const [deep, faint] = SKY_ONLY_BETA_Y;
@@ -449,6 +477,7 @@ export function findPairs(
           geometry,
         ),
         labellings: null,
+        pairs: [],
       };
     } else if (extent < minExtent) {
       tried = {
@@ -458,13 +487,13 @@ export function findPairs(
           geometry,
         ),
         labellings: null,
+        pairs: [],
       };
     } else {
       const found = proposalsForMode(mode, members, a, logs, geometry, clipThresholdLinear, opts);
       if (found.result.status === 'ok') {
-        if (!chosen || found.result.proposals[0]!.confidence > chosen.result.proposals[0]!.confidence)
-          chosen = found;
-        if (chosen.result.proposals[0]!.confidence >= CONFIDENT) break;
+        if (!chosen || found.pairs[0]!.confidence > chosen.pairs[0]!.confidence) chosen = found;
+        if (chosen.pairs[0]!.confidence >= CONFIDENT) break;
         continue;
       }
       tried = found;
@@ -472,7 +501,5 @@ export function findPairs(
     // The refusal reported is the densest mode's: the strongest evidence and why it failed.
     refusal ??= tried;
   }
-  const reported = chosen ?? refusal!;
-  if (reported.labellings) reported.result.shadowMask = shadowMaskOf(members, reported.labellings, n);
-  return reported.result;
+  return report(chosen ?? refusal!, members, geometry);
 }

@@ -5,7 +5,7 @@
  * src/pairsBaseline… (never committed), named by the folder:
  *   mkdir -p src/pairsBaseline && git archive REV src/pairs | tar -x --strip-components=2 -C src/pairsBaseline
  *   mkdir -p src/pairsBaseline-single && git archive REV2 src/pairs | tar -x … -C src/pairsBaseline-single
- *   node --import tsx bench/auto/speed.ts [reps] [--blocked]
+ *   node --import tsx bench/auto/speed.ts [reps] [--blocked] [--only NAME]
  * Prints medians of process.cpuUsage (user + system) and of wall time per call, and each version's
  * median CPU over the current one's. Without such a folder only the current version is timed.
  */
@@ -15,16 +15,22 @@ import type { proposePairs as ProposePairs } from '../../src/pairs/proposePairs.
 import { proposePairs } from '../../src/pairs/proposePairs.js';
 import { loadPairs } from '../real-shadows/realShadows.js';
 
+// --only NAME (a folder's name, or current): time that version alone in this process. The
+// versions of one run share the caches, and each leaves them holding its own buffers (about 10 MB
+// of scratch a version), so a version timed alone, as the app's worker runs it, costs less than
+// one timed between others; run --only for each version in turn, alternating, to compare them so.
+const onlyAt = process.argv.indexOf('--only');
+const only = onlyAt >= 0 ? process.argv[onlyAt + 1] : undefined;
 const srcDir = new URL('../../src/', import.meta.url);
 const runs: Record<string, typeof ProposePairs> = {};
 for (const dir of readdirSync(srcDir)
-  .filter((d) => d.startsWith('pairsBaseline'))
+  .filter((d) => d.startsWith('pairsBaseline') && (only === undefined || d === only))
   .sort()) {
   const entry = new URL(`${dir}/proposePairs.ts`, srcDir);
   if (!existsSync(entry)) continue;
   runs[dir] = ((await import(entry.href)) as { proposePairs: typeof ProposePairs }).proposePairs;
 }
-runs.current = proposePairs;
+if (only === undefined || only === 'current') runs.current = proposePairs;
 
 const reps = Number(process.argv[2] ?? 5);
 // --blocked: each version runs the 19 images in a block of its own (versions alternating block by
@@ -56,7 +62,7 @@ for (let r = 0; r < reps; r++) {
     for (const pair of pairs) for (const [name, f] of Object.entries(runs)) timeCall(name, f, pair);
   }
 }
-const currentCpu = median(cpu.current!);
+const currentCpu = median(cpu.current ?? Object.values(cpu)[0]!);
 console.log(
   `${blocked ? 'blocked (each version 19 images at a time)' : 'interleaved call by call'}, load average ${loadBefore.toFixed(1)} before, ${loadavg()[0]!.toFixed(1)} after`,
 );

@@ -49,7 +49,8 @@ class PairCounter {
     this.slots = new Int32Array(capacity).fill(-1);
     this.mask = capacity - 1;
   }
-  add(key: number): void {
+  /** Counts one more of `key`; returns its index (stable: the pairs' first-seen order). */
+  add(key: number): number {
     const { slots, mask } = this;
     let h = Math.imul(key | 0, 0x9e3779b1) >>> 0;
     for (;;) {
@@ -58,7 +59,7 @@ class PairCounter {
       if (i < 0) break;
       if (this.keys[i] === key) {
         this.counts[i] = this.counts[i]! + 1;
-        return;
+        return i;
       }
       h = slot + 1;
     }
@@ -70,10 +71,16 @@ class PairCounter {
       counts.set(this.counts);
       this.counts = counts;
     }
-    this.keys[this.size] = key;
-    this.counts[this.size] = 1;
-    slots[h & mask] = this.size++;
+    const index = this.size++;
+    this.keys[index] = key;
+    this.counts[index] = 1;
+    slots[h & mask] = index;
     if (2 * this.size > slots.length) this.rehash();
+    return index;
+  }
+  /** Counts one more of the pair at `index` (one `add` returned), without looking it up. */
+  again(index: number): void {
+    this.counts[index] = this.counts[index]! + 1;
   }
   private rehash(): void {
     const slots = new Int32Array(2 * this.slots.length).fill(-1);
@@ -111,6 +118,14 @@ export function regionGraph(
   const sumYIn = new Float64Array(count);
   const sumY2In = new Float64Array(count);
   const adjacency = new PairCounter(8 * count);
+  // Per region, the pair it was last counted in to its right and below, and that pair's index: a
+  // boundary runs on from row to row and along a run, so most boundary pixels meet the pair they
+  // met last, which is then counted again without a lookup (the same counts, in the same
+  // first-seen order: only a pair already seen is counted this way).
+  const lastRight = new Int32Array(count).fill(-1);
+  const lastRightIndex = new Int32Array(count);
+  const lastDown = new Int32Array(count).fill(-1);
+  const lastDownIndex = new Int32Array(count);
   const n = width * height;
   // Row by row in runs of one label: a run's sums stay in locals, taking the same additions in
   // the same order as one pixel at a time (so the same bits), without a store and a reload per
@@ -140,10 +155,22 @@ export function regionGraph(
         s2 += logRgb[p * 3 + 2]!;
         if (xx === end - 1 && end < width) {
           const right = labels[p + 1]!;
-          if (right >= 0) adjacency.add(l < right ? l * count + right : right * count + l);
+          if (right >= 0) {
+            if (right === lastRight[l]) adjacency.again(lastRightIndex[l]!);
+            else {
+              lastRightIndex[l] = adjacency.add(l < right ? l * count + right : right * count + l);
+              lastRight[l] = right;
+            }
+          }
         }
         const down = p + width < n ? labels[p + width]! : -1;
-        if (down >= 0 && down !== l) adjacency.add(l < down ? l * count + down : down * count + l);
+        if (down >= 0 && down !== l) {
+          if (down === lastDown[l]) adjacency.again(lastDownIndex[l]!);
+          else {
+            lastDownIndex[l] = adjacency.add(l < down ? l * count + down : down * count + l);
+            lastDown[l] = down;
+          }
+        }
         if (!withTexture) continue;
         const ly = logY[p]!;
         sy += ly;

@@ -15,10 +15,12 @@
  */
 import type { RegionGraph } from './regionGraph.js';
 
+/** @param out where the region labels are written (spLabels.length), by default a new array */
 export function mergeRegions(
   graph: RegionGraph,
   spLabels: Int32Array,
   maxStepLog: number,
+  out: Int32Array = new Int32Array(spLabels.length),
 ): { labels: Int32Array; count: number } {
   const { count, meanLog: m, size, edgeA, edgeB } = graph;
   const parent = new Int32Array(count);
@@ -45,17 +47,18 @@ export function mergeRegions(
     return Math.sqrt(s);
   };
   // The boundaries by increasing step, ties in index order (as a stable sort of them would).
+  // Only those below the threshold are sorted: the walk stops at the first one above it.
   const e0 = edgeA.length;
   const step = new Float64Array(e0);
-  const order = new Int32Array(e0);
+  const below = new Int32Array(e0);
+  let nBelow = 0;
   for (let e = 0; e < e0; e++) {
     step[e] = distance(edgeA[e]!, edgeB[e]!);
-    order[e] = e;
+    if (step[e]! < maxStepLog) below[nBelow++] = e;
   }
-  order.sort((p, q) => step[p]! - step[q]! || p - q);
-  for (let k = 0; k < e0; k++) {
+  const order = below.subarray(0, nBelow).sort((p, q) => step[p]! - step[q]! || p - q);
+  for (let k = 0; k < nBelow; k++) {
     const e = order[k]!;
-    if (step[e]! >= maxStepLog) break;
     const a = find(edgeA[e]!);
     const b = find(edgeB[e]!);
     if (a === b || !(n[a]! > 0 && n[b]! > 0) || distance(a, b) >= maxStepLog) continue;
@@ -69,7 +72,7 @@ export function mergeRegions(
   for (let i = 0; i < count; i++) rootOf[i] = find(i);
   const newId = new Int32Array(count).fill(-1);
   let next = 0;
-  const labels = new Int32Array(spLabels.length);
+  const labels = out;
   for (let p = 0; p < spLabels.length; p++) {
     const l = spLabels[p]!;
     if (l < 0) {

@@ -34,6 +34,7 @@ import {
   type PlaneSkyVisibilityStatus,
 } from './planeSkyVisibility.js';
 import { clipPolygonToHalfSpace, signedPolygonFormFactor } from './polygonFormFactor.js';
+import { rayCastPolygon, rayHitBefore, type RayCastPolygon } from './polygonRayCast.js';
 
 /** One polygon's share of a point's hemisphere. */
 export interface OccluderFormFactor {
@@ -63,49 +64,14 @@ export interface OccluderFormFactors {
 export const DEFAULT_SPLIT_GRID = 64;
 
 const UP: Vec3 = [0, 1, 0];
-const dot3 = (a: Readonly<Vec3>, b: Readonly<Vec3>): number => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-
-/** A clipped polygon, ready for ray casts: its plane and its outline projected to 2-D. */
-interface Target {
-  index: number;
-  planeNormal: Vec3;
-  planeOffset: number;
-  /** Which two world axes the outline is projected on (the plane normal's smallest two). */
-  axisU: 0 | 1 | 2;
-  axisV: 0 | 1 | 2;
-  ring: [number, number][];
-}
-
-function targetOf(index: number, polygon: readonly Vec3[], planeNormal: Vec3): Target {
-  const ax = Math.abs(planeNormal[0]);
-  const ay = Math.abs(planeNormal[1]);
-  const az = Math.abs(planeNormal[2]);
-  const drop = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
-  const axisU = (drop === 0 ? 1 : 0) as 0 | 1 | 2;
-  const axisV = (drop === 2 ? 1 : 2) as 0 | 1 | 2;
-  return {
-    index,
-    planeNormal,
-    planeOffset: dot3(planeNormal, polygon[0]!),
-    axisU,
-    axisV,
-    ring: polygon.map((p) => [p[axisU], p[axisV]]),
-  };
-}
-
-/** Even–odd point-in-polygon (convex or not). */
-function inside(ring: readonly [number, number][], u: number, v: number): boolean {
-  let odd = false;
-  for (let i = 0, j = ring.length - 1; i < ring.length; j = i++) {
-    const [ui, vi] = ring[i]!;
-    const [uj, vj] = ring[j]!;
-    if (vi > v !== vj > v && u < ((uj - ui) * (v - vi)) / (vj - vi) + ui) odd = !odd;
-  }
-  return odd;
-}
 
 /** Per target, how many of the grid's cosine-weighted directions about n hit it first. */
-function firstHitCounts(targets: readonly Target[], x: Readonly<Vec3>, n: Vec3, grid: number): number[] {
+function firstHitCounts(
+  targets: readonly RayCastPolygon[],
+  x: Readonly<Vec3>,
+  n: Vec3,
+  grid: number,
+): number[] {
   const counts = targets.map(() => 0);
   const helper: Vec3 = Math.abs(n[0]) < 0.9 ? [1, 0, 0] : [0, 0, 1];
   const t1 = normalize([
@@ -137,14 +103,8 @@ function firstHitCounts(targets: readonly Target[], x: Readonly<Vec3>, n: Vec3, 
       let nearest = Number.POSITIVE_INFINITY;
       let hit = -1;
       for (let k = 0; k < targets.length; k++) {
-        const t = targets[k]!;
-        const denominator = dot3(t.planeNormal, d);
-        if (Math.abs(denominator) < 1e-12) continue;
-        const distance = (t.planeOffset - dot3(t.planeNormal, x)) / denominator;
-        if (!(distance > 0) || distance >= nearest) continue;
-        const u = x[t.axisU] + distance * d[t.axisU];
-        const v = x[t.axisV] + distance * d[t.axisV];
-        if (inside(t.ring, u, v)) {
+        const distance = rayHitBefore(targets[k]!, x, d, nearest);
+        if (distance < nearest) {
           nearest = distance;
           hit = k;
         }
@@ -231,7 +191,7 @@ export function occluderFormFactors(
   if (ownSum > union + 1e-9 * Math.max(1, union)) {
     result.split = 'sampled';
     const counts = firstHitCounts(
-      inSky.map((p) => targetOf(p.index, p.polygon, p.planeNormal)),
+      inSky.map((p) => rayCastPolygon(p.polygon, p.planeNormal)),
       x,
       n,
       splitGrid,

@@ -14,43 +14,12 @@
 import type { Vec3 } from '../math/vec3.js';
 import type { PinholeCamera } from './camera.js';
 import { newellNormal, occluderPolygonProblem, type OccluderPolygon } from './planeSkyVisibility.js';
+import { rayCastPolygon, rayHitBefore, type RayCastPolygon } from './polygonRayCast.js';
 
-interface Caster {
-  normal: Vec3;
-  offset: number;
-  axisU: 0 | 1 | 2;
-  axisV: 0 | 1 | 2;
-  ring: [number, number][];
-}
-
-const dot3 = (a: Readonly<Vec3>, b: Readonly<Vec3>): number => a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-
-function casterOf(points: readonly Readonly<Vec3>[]): Caster | null {
+/** A valid polygon as a ray-cast target, or null (it then hits nothing). */
+function casterOf(points: readonly Readonly<Vec3>[]): RayCastPolygon | null {
   if (occluderPolygonProblem(points) !== null) return null;
-  const normal = newellNormal(points)!;
-  const ax = Math.abs(normal[0]);
-  const ay = Math.abs(normal[1]);
-  const az = Math.abs(normal[2]);
-  const drop = ax >= ay && ax >= az ? 0 : ay >= az ? 1 : 2;
-  const axisU = (drop === 0 ? 1 : 0) as 0 | 1 | 2;
-  const axisV = (drop === 2 ? 1 : 2) as 0 | 1 | 2;
-  return {
-    normal,
-    offset: dot3(normal, points[0]!),
-    axisU,
-    axisV,
-    ring: points.map((p) => [p[axisU], p[axisV]]),
-  };
-}
-
-function inside(ring: readonly [number, number][], u: number, v: number): boolean {
-  let odd = false;
-  for (let i = 0, j = ring.length - 1; i < ring.length; j = i++) {
-    const [ui, vi] = ring[i]!;
-    const [uj, vj] = ring[j]!;
-    if (vi > v !== vj > v && u < ((uj - ui) * (v - vi)) / (vj - vi) + ui) odd = !odd;
-  }
-  return odd;
+  return rayCastPolygon(points, newellNormal(points)!);
 }
 
 /**
@@ -75,17 +44,8 @@ export function firstHitPolygonMap(camera: PinholeCamera, polygons: readonly Occ
       for (let k = 0; k < casters.length; k++) {
         const caster = casters[k];
         if (!caster) continue;
-        const denominator = dot3(caster.normal, d);
-        if (Math.abs(denominator) < 1e-12) continue;
-        const t = (caster.offset - dot3(caster.normal, origin)) / denominator;
-        if (!(t > 0) || t >= nearest) continue;
-        if (
-          inside(
-            caster.ring,
-            origin[caster.axisU] + t * d[caster.axisU],
-            origin[caster.axisV] + t * d[caster.axisV],
-          )
-        ) {
+        const t = rayHitBefore(caster, origin, d, nearest);
+        if (t < nearest) {
           nearest = t;
           hit = k;
         }

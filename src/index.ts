@@ -233,6 +233,12 @@ export {
   type SurfaceLight,
 } from './estimate/occluderBounce.js';
 export {
+  OCCLUDER_POINT_CHANGE_M,
+  OccluderIrradianceAt,
+  occluderIrradiance,
+  type MeasuredFaceRadiance,
+} from './estimate/occluderIrradiance.js';
+export {
   estimateDaylightWithSurfaces,
   type PairSurfaces,
   type PatchSurface,

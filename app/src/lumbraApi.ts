@@ -34,6 +34,13 @@ export interface LumbraEstimate {
   skyIrradiance: Vec3;
   /** ŝ, world frame (y up, x east, −z north turned by the world yaw), unit. */
   sunDirectionWorld: Vec3;
+  /**
+   * The lit and the shadow patches' mean radiance (camera-linear), the last estimate's that had
+   * one (held while a frame has none; zeros before the first): the ground the planes' modelled
+   * faces see.
+   */
+  groundRadianceLit: Vec3;
+  groundRadianceShadow: Vec3;
   /** This frame's unfiltered estimator output. */
   raw: {
     status: EstimateStatus;
@@ -98,6 +105,15 @@ export interface LumbraPageApi {
    * in [0, 1] (else a RangeError), or null to take the bounce term out (the plain Eq. 15 catcher).
    */
   setCasterAlbedo(albedo: number | Vec3 | null): void;
+  /**
+   * The shadow catcher's `occluderIrradiance` (linear r, g, b, the estimate's irradiance units):
+   * E_occ = π·Σ F_i·L_i, the known planes' light at the object's foot (src/estimate/
+   * occluderIrradiance.ts; faces modelled with albedo 0.35 under the filtered estimate); null when
+   * the term is off (no planes: camera mode, a recording without planes, AR before any is detected).
+   */
+  occluderIrradiance(): Vec3 | null;
+  /** Switches the planes' light off (false: the plain Eq. 15 catcher) or back on (true, the default). */
+  setOccluderLight(on: boolean): void;
   /** GPU objects alive (three.js `renderer.info`), for leak checks. */
   stats(): { geometries: number; textures: number; programs: number };
 }
@@ -113,6 +129,8 @@ export function createEstimateSnapshot(): LumbraEstimate {
     sunIrradiance: [0, 0, 0],
     skyIrradiance: [0, 0, 0],
     sunDirectionWorld: [0, 1, 0],
+    groundRadianceLit: [0, 0, 0],
+    groundRadianceShadow: [0, 0, 0],
     raw: {
       status: 'no-valid-pair',
       reason: '',
@@ -154,6 +172,10 @@ export function updateEstimateSnapshot(
   copy3(filtered.sunIrradiance, snapshot.sunIrradiance);
   copy3(filtered.skyIrradiance, snapshot.skyIrradiance);
   copy3(event.sunDirectionWorld, snapshot.sunDirectionWorld);
+  if (event.estimate?.hasEstimate) {
+    copy3(event.estimate.groundRadianceLit, snapshot.groundRadianceLit);
+    copy3(event.estimate.groundRadianceShadow, snapshot.groundRadianceShadow);
+  }
   const r = snapshot.raw;
   r.status = sample.status;
   r.reason = sample.reason;

@@ -8,7 +8,7 @@
  * update → render. The DOM is updated a few times a second, not per frame.
  */
 import type { WebGLRenderer } from 'three';
-import { GROUND_ALBEDO_RANGE, type Vec3 } from '../../src/index.js';
+import { GROUND_ALBEDO_RANGE, type SurfaceLight, type Vec3 } from '../../src/index.js';
 import {
   createSamplerFrame,
   DaylightPipeline,
@@ -57,6 +57,8 @@ export class LumbraApp implements AppContext {
   private frameHeight = 0;
   private readonly uploader: FrameUploader;
   private readonly samplerFrame = createSamplerFrame();
+  /** The light the planes' faces are modelled under: views of the page's snapshot (updated in place). */
+  private surfaceLight!: SurfaceLight;
 
   constructor(
     private readonly canvas: HTMLCanvasElement,
@@ -84,6 +86,14 @@ export class LumbraApp implements AppContext {
       (text) => this.hud.setHint(text),
     );
     this.api = this.createApi();
+    const e = this.api.estimate;
+    this.surfaceLight = {
+      sunIrradiance: e.sunIrradiance,
+      skyIrradiance: e.skyIrradiance,
+      sunDirectionWorld: e.sunDirectionWorld,
+      groundRadianceLit: e.groundRadianceLit,
+      groundRadianceShadow: e.groundRadianceShadow,
+    };
     this.view.renderer.setAnimationLoop((now, xrFrame) => this.onAnimationFrame(now, xrFrame));
   }
 
@@ -101,8 +111,13 @@ export class LumbraApp implements AppContext {
     this.mode = null;
     this.api.mode = 'starting';
     this.api.estimate.count = 0;
+    this.api.estimate.groundRadianceLit.fill(0);
+    this.api.estimate.groundRadianceShadow.fill(0);
     this.hud.plot.reset();
     this.auto.setHost(null, () => this.canvas.getBoundingClientRect());
+    // No planes until the mode says which (playback of a version 3 recording, AR's detected ones).
+    this.view.setPlanes(null);
+    this.view.setSurfaceLight(null);
     this.mode = make(this);
     this.api.mode = this.mode.kind;
     // The proposals' outlines lie over the canvas; in AR the camera image is the whole screen.
@@ -176,6 +191,9 @@ export class LumbraApp implements AppContext {
     const raw = event.estimate;
     if (raw?.hasEstimate) view.rig.setGroundRadiance(raw.groundRadianceLit, raw.groundRadianceShadow);
     updateEstimateSnapshot(api.estimate, event, mode.frameTimeS(event.tag), mode.truthFrame(event.tag));
+    // The planes' light on the catcher (where planes are known): their faces modelled under the
+    // filtered estimate, with the snapshot's ground radiances (the last measured ones).
+    view.setSurfaceLight(filtered.hasEstimate ? this.surfaceLight : null);
     const truth = api.estimate.groundTruth;
     // The plot runs on the recording's clock (irradiancePlot.ts: a seek or the loop going back is handled there).
     if (filtered.hasEstimate)
@@ -248,6 +266,8 @@ export class LumbraApp implements AppContext {
       setCasterAlbedo: (albedo: number | Vec3 | null) => {
         this.view.catcher.casterAlbedo = albedo;
       },
+      occluderIrradiance: () => this.view.catcher.occluderIrradiance,
+      setOccluderLight: (on: boolean) => this.view.setOccluderLightOn(on),
       stats: () => {
         const info = this.view.renderer.info;
         return {

@@ -3,7 +3,8 @@
  * tapped patches with the row's options, or (reference rows) the renderer's own light.
  */
 import { estimateDaylight, type DaylightEstimate } from '../../src/estimate/estimateDaylight.js';
-import { DEFAULT_SURFACE_ALBEDO, modelledSurfaceRadiance } from '../../src/estimate/occluderBounce.js';
+import { DEFAULT_SURFACE_ALBEDO } from '../../src/estimate/occluderBounce.js';
+import { occluderIrradiance } from '../../src/estimate/occluderIrradiance.js';
 import { estimateDaylightWithSurfaces } from '../../src/estimate/occluderBounceEstimate.js';
 import type { PairInput } from '../../src/estimate/pairAssessment.js';
 import { occluderFormFactors } from '../../src/geometry/occluderFormFactors.js';
@@ -46,8 +47,9 @@ export interface SurfaceContext {
 }
 
 /**
- * E_occ = π·Σ F_i·L_i at the object's foot: the planes' form factors there, each face's radiance
- * measured in the frame where it shows (as for the patches) else modelled under the estimate.
+ * E_occ = π·Σ F_i·L_i at the object's foot (src/estimate/occluderIrradiance.ts): the planes' form
+ * factors there, each face's radiance measured in the frame where it shows (as for the patches)
+ * else modelled under the estimate.
  */
 function occluderIrradianceAt(
   context: SurfaceContext,
@@ -57,16 +59,14 @@ function occluderIrradianceAt(
 ): { irradiance: Rgb; skyVisibility: number } {
   const polygons = manifestPolygons(context.manifest);
   const found = occluderFormFactors(context.objectFootWorld, [0, 1, 0], polygons);
-  const seen = found.occluders;
   const radianceOf = frameFaceRadiance(context.image, context.manifest, context.frameIndex, { measure });
-  const out: Rgb = [0, 0, 0];
-  const modelled: Rgb = [0, 0, 0];
-  for (const o of seen) {
-    const l =
-      radianceOf(o.index, o.seenSideNormalWorld) ??
-      modelledSurfaceRadiance(estimate, o.seenSideNormalWorld, albedo ?? DEFAULT_SURFACE_ALBEDO, modelled);
-    for (let c = 0; c < 3; c++) out[c]! += Math.PI * o.formFactor * l[c]!;
-  }
+  const out = occluderIrradiance(
+    found.occluders,
+    estimate,
+    albedo ?? DEFAULT_SURFACE_ALBEDO,
+    [0, 0, 0],
+    radianceOf,
+  );
   return { irradiance: out, skyVisibility: Math.max(0, 1 - found.blocked) };
 }
 export function lightOf(

@@ -9,6 +9,9 @@
  * plane (cast through that frame's camera), measured like the recording's own in every frame after;
  * with `patches=none` in the URL the recording's own are left out, so only automatic pairs count.
  *
+ * The recording's planes (version 3) light the ground around the object: the catcher takes
+ * their light at its foot (AugmentedView.setPlanes); without planes it is the plain catcher.
+ *
  * Image patches (format version 2, camera mode's recordings) are tracked by the sampler as they
  * were live, from their outlines on the first frame; whenever playback jumps back (the loop, a
  * seek) their templates are taken again.
@@ -116,6 +119,8 @@ export class PlaybackMode implements AppMode {
     app.pipeline.setPatches(this.ownPatches);
     const { view } = app;
     view.setGroundPlane(manifest.ground_plane);
+    // A version 3 recording's planes (walls, boxes, a bank): their light on the catcher.
+    view.setPlanes(manifest.planes ?? null);
     view.setPatchOutlines(own ? manifest.patches : []);
     view.camera.setIntrinsics(first.camera.intrinsics).setWorldFromCamera(first.camera.world_from_camera);
     app.fitCanvas(first.camera.intrinsics.width, first.camera.intrinsics.height);

@@ -3,6 +3,13 @@
  * ShadowCatcher (Eq. 15), the placed object lit by the DaylightRig (Eq. 14), and the tapped
  * patches as outlines with their sky visibility V beside them (patchLabels.ts). One WebGLRenderer; its context is shared with the patch sampler.
  *
+ * Where real surfaces are known as planes (a version 3 recording's, AR's detected ones), the
+ * catcher also takes their light at the object's foot, E_occ = π·Σ F_i·L_i (its
+ * `occluderIrradiance`; src/estimate/occluderIrradiance.ts): each plane face modelled as a
+ * Lambertian surface of albedo DEFAULT_SURFACE_ALBEDO under the estimate (faces measured in the
+ * frame are left out here). The form factors are recomputed when the object moves or the planes
+ * change, the radiance when the estimate does. Without planes the term is off: the plain catcher.
+ *
  * Frames arrive as textures whose row 0 is the image's top (ImageBitmaps and video elements
  * uploaded without a flip), so the background's uv transform turns screen v upside down. A
  * recorded or camera frame is uploaded once, by the sampler's FrameUploader, and drawn from that
@@ -24,8 +31,13 @@ import {
   type Object3D,
 } from 'three';
 import {
+  DEFAULT_SURFACE_ALBEDO,
+  manifestPolygons,
+  OccluderIrradianceAt,
   patchPolygonWorld,
   type GroundPlane,
+  type RecordingPlane,
+  type SurfaceLight,
   type PatchLabel,
   type PatchShape,
   type Vec3,
@@ -63,6 +75,29 @@ export class AugmentedView {
   private readonly groundNormal = new Vector3(0, 1, 0);
   private readonly groundPoint = new Vector3();
   private readonly casterAlbedo: Vec3 = [0, 0, 0];
+  /** The planes' light at the object's foot (null planes: the term is off). */
+  private readonly surfaces = new OccluderIrradianceAt();
+  private planes: readonly RecordingPlane[] | null = null;
+  private planesKnown = false;
+  private occluderLightOn = true;
+  private readonly objectFoot: Vec3 = [0, 0, 0];
+  private readonly groundNormalWorld: Vec3 = [0, 1, 0];
+  private readonly occluderIrradiance: Vec3 = [0, 0, 0];
+  /** The last estimate's light for the modelled faces (copies); hasLight false before one. */
+  private hasLight = false;
+  private readonly light: SurfaceLight & {
+    sunIrradiance: Vec3;
+    skyIrradiance: Vec3;
+    sunDirectionWorld: Vec3;
+    groundRadianceLit: Vec3;
+    groundRadianceShadow: Vec3;
+  } = {
+    sunIrradiance: [0, 0, 0],
+    skyIrradiance: [0, 0, 0],
+    sunDirectionWorld: [0, 1, 0],
+    groundRadianceLit: [0, 0, 0],
+    groundRadianceShadow: [0, 0, 0],
+  };
 
   constructor(canvas: HTMLCanvasElement, options: AugmentedViewOptions) {
     this.renderer = new WebGLRenderer({
@@ -135,6 +170,65 @@ export class AugmentedView {
     this.object.updateMatrixWorld(true);
     this.catcher.updateMatrixWorld(true);
     this.rig.invalidateShadows();
+    for (let c = 0; c < 3; c++) this.objectFoot[c] = pointWorld[c]!;
+    this.updateOccluderLight();
+  }
+
+  /**
+   * The real surfaces known as planes (world polygons; a new array when they change), or null /
+   * none: the catcher's planes' light is then off (the plain catcher). Allocates: on change only.
+   */
+  setPlanes(planes: readonly RecordingPlane[] | null): void {
+    if (planes === this.planes) return;
+    this.planes = planes;
+    this.planesKnown = planes !== null && planes.length > 0;
+    this.surfaces.setPolygons(this.planesKnown ? manifestPolygons({ planes: [...planes!] }) : []);
+    this.updateOccluderLight();
+  }
+
+  /**
+   * The estimate the planes' faces are modelled under (copied), or null before one (E_occ 0 then,
+   * where planes are known). Per estimate: no allocation.
+   */
+  setSurfaceLight(light: SurfaceLight | null): void {
+    this.hasLight = light !== null;
+    if (light) {
+      const l = this.light;
+      for (let c = 0; c < 3; c++) {
+        l.sunIrradiance[c] = light.sunIrradiance[c]!;
+        l.skyIrradiance[c] = light.skyIrradiance[c]!;
+        l.sunDirectionWorld[c] = light.sunDirectionWorld[c]!;
+        l.groundRadianceLit[c] = light.groundRadianceLit[c]!;
+        l.groundRadianceShadow[c] = light.groundRadianceShadow[c]!;
+      }
+    }
+    this.updateOccluderLight();
+  }
+
+  /** Switches the planes' light off (false: the plain catcher, as without planes) or back on. */
+  setOccluderLightOn(on: boolean): void {
+    this.occluderLightOn = on;
+    this.updateOccluderLight();
+  }
+
+  /** The catcher's E_occ from the planes, the object's foot and the last estimate. */
+  private updateOccluderLight(): void {
+    if (!this.planesKnown || !this.occluderLightOn) {
+      this.catcher.occluderIrradiance = null;
+      return;
+    }
+    const n = this.groundNormalWorld;
+    n[0] = this.groundNormal.x;
+    n[1] = this.groundNormal.y;
+    n[2] = this.groundNormal.z;
+    this.surfaces.setPoint(this.objectFoot, n);
+    const e = this.occluderIrradiance;
+    if (this.hasLight) this.surfaces.irradiance(this.light, DEFAULT_SURFACE_ALBEDO, e);
+    else e[0] = e[1] = e[2] = 0;
+    // Light is never negative: a channel an odd estimate (a negative patch mean) drives below 0
+    // adds nothing rather than making the catcher throw.
+    for (let c = 0; c < 3; c++) if (!(e[c]! >= 0) || !Number.isFinite(e[c]!)) e[c] = 0;
+    this.catcher.occluderIrradiance = e;
   }
 
   setObjectContent(object: Object3D, scale = 1): void {

@@ -15,7 +15,8 @@
  *   last estimate), and the passthrough shows through a transparent background.
  * - Lighting estimation: the browser's estimate is shown beside lumbra's (xrLightEstimate.ts).
  * - Plane detection (optional): walls and tables the session reports set each patch's sky
- *   visibility V_s (xrPlanes.ts), shown in the HUD beside the patch ids; without it V_s is the
+ *   visibility V_s (xrPlanes.ts), shown in the HUD beside the patch ids, and their light on the
+ *   shadow catcher at the object's foot (AugmentedView.setPlanes); without it V_s is the
  *   unoccluded sky of the patch's tilt.
  * - Heading: the session's space has no north. The compass plus the WMM declination set the world
  *   yaw over the first seconds; the shadow-tip calibration (two taps) replaces it exactly.
@@ -335,6 +336,8 @@ export class XrMode implements AppMode, RecordableMode {
   private updateSkyVisibility(): void {
     this.state.planeCount = this.planes.planes.length;
     this.recording.setPlanes(this.planes.planes);
+    // Their light on the catcher at the object's foot (recomputed only when they changed).
+    this.app.view.setPlanes(this.planes.planes);
     this.state.patchSkyVisibility = this.patches.map((patch, i) => {
       const shape = patch.shape;
       const at = this.patchPoints[i]!.positionWorld; // where its anchor holds it now

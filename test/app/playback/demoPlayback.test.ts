@@ -190,11 +190,16 @@ describe('the demo on the bundled sample', () => {
   it('shows the virtual shadow with the predicted colour in the sun, and fainter under the cloud', async () => {
     const sunny = await playTo(page, 30, 60);
     expect(sunny.status).not.toBe('held');
-    // The app's catcher adds the apple's reflected light (its casterAlbedo, the apple's red):
-    // taken out here, the catcher is the plain Eq. 15 one whose colour the prediction is.
+    // The app's catcher adds the apple's reflected light (its casterAlbedo, the apple's red) and
+    // the courtyard's walls' light (occluderIrradiance, from the sample's planes): both taken out
+    // here, the catcher is the plain Eq. 15 one whose colour the prediction is.
     const apple = await page.evaluate(() => window.lumbra!.casterAlbedo());
     expect(apple).not.toBeNull();
-    await page.evaluate(() => window.lumbra!.setCasterAlbedo(null));
+    expect(await page.evaluate(() => window.lumbra!.occluderIrradiance())).not.toBeNull();
+    await page.evaluate(() => {
+      window.lumbra!.setCasterAlbedo(null);
+      window.lumbra!.setOccluderLight(false);
+    });
     const inSun = await shadowRatios(page);
     const predicted = predictedShadowRatio(sunny);
     console.log(
@@ -225,6 +230,7 @@ describe('the demo on the bundled sample', () => {
     // apple's overhang, where little sky reaches (measured: core 0.59 vs 0.05, 354 vs ~1000 pixels).
     expect(underCloud.deepPixels).toBeLessThan(0.5 * inSun.deepPixels);
     expect(underCloud.coreG).toBeGreaterThan(inSun.coreG + 0.2);
+    await page.evaluate(() => window.lumbra!.setOccluderLight(true));
     expect(errors).toEqual([]);
   }, 240_000);
 });

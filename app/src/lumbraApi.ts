@@ -112,6 +112,11 @@ export interface LumbraPageApi {
    * the term is off (no planes: camera mode, a recording without planes, AR before any is detected).
    */
   occluderIrradiance(): Vec3 | null;
+  /**
+   * The catcher's V*_s, its ground's sky visibility before the object: 1 − Σ F_i at the object's
+   * foot while the planes' light is on (the sky their light replaces), else 1.
+   */
+  catcherSkyVisibilityBefore(): number;
   /** Switches the planes' light off (false: the plain Eq. 15 catcher) or back on (true, the default). */
   setOccluderLight(on: boolean): void;
   /** GPU objects alive (three.js `renderer.info`), for leak checks. */

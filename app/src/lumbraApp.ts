@@ -267,6 +267,7 @@ export class LumbraApp implements AppContext {
         this.view.catcher.casterAlbedo = albedo;
       },
       occluderIrradiance: () => this.view.catcher.occluderIrradiance,
+      catcherSkyVisibilityBefore: () => this.view.catcher.skyVisibilityBefore,
       setOccluderLight: (on: boolean) => this.view.setOccluderLightOn(on),
       stats: () => {
         const info = this.view.renderer.info;

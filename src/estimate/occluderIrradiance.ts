@@ -62,6 +62,7 @@ export class OccluderIrradianceAt {
   private readonly normal: Vec3 = [0, 1, 0];
   private polygons: readonly OccluderPolygon[] = [];
   private seen: readonly OccluderFormFactor[] = [];
+  private hidden = 0;
   private stale = true;
 
   /** The point (world, metres) and the ground's normal there (world; need not be unit). */
@@ -93,15 +94,27 @@ export class OccluderIrradianceAt {
 
   /** F_i and the seen side of each plane that hides some of the point's sky (none before setPoint). */
   get formFactors(): readonly OccluderFormFactor[] {
-    if (this.stale) {
-      this.stale = false;
-      const found =
-        this.polygons.length > 0 && Number.isFinite(this.point[0])
-          ? occluderFormFactors(this.point, this.normal, this.polygons)
-          : null;
-      this.seen = found?.status === 'ok' ? found.occluders : [];
-    }
+    if (this.stale) this.refresh();
     return this.seen;
+  }
+
+  /**
+   * Σ F_i: the share of the point's hemisphere the planes hide (their union's), so 1 − it is the
+   * point's sky visibility V*_s among them (skyVisibilityFromPlanes' value on level ground).
+   */
+  get blocked(): number {
+    if (this.stale) this.refresh();
+    return this.hidden;
+  }
+
+  private refresh(): void {
+    this.stale = false;
+    const found =
+      this.polygons.length > 0 && Number.isFinite(this.point[0])
+        ? occluderFormFactors(this.point, this.normal, this.polygons)
+        : null;
+    this.seen = found?.status === 'ok' ? found.occluders : [];
+    this.hidden = found?.status === 'ok' ? found.blocked : 0;
   }
 
   /** E_occ at the point under `light` (faces modelled with `albedo`), into `target`. */

@@ -98,6 +98,7 @@ describe('occluderIrradiance', () => {
     const e = at.irradiance(sunlitFace);
     for (let c = 0; c < 3; c++) expect(e[c]).toBeCloseTo(expectedWall(sunlitFace, 0.35, c), 12);
     const first = at.formFactors;
+    expect(at.blocked).toBeCloseTo(perpendicularCorner(B, H, D), 12);
     at.setPoint([0.0002, 0, 0.0003]); // under OCCLUDER_POINT_CHANGE_M: kept
     at.setPolygons(planes);
     expect(at.formFactors).toBe(first);
@@ -108,5 +109,6 @@ describe('occluderIrradiance', () => {
     // A new planes array without the wall: nothing.
     at.setPolygons([]);
     expect(at.irradiance(sunlitFace)).toEqual([0, 0, 0]);
+    expect(at.blocked).toBe(0);
   });
 });

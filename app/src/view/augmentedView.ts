@@ -5,7 +5,8 @@
  *
  * Where real surfaces are known as planes (a version 3 recording's, AR's detected ones), the
  * catcher also takes their light at the object's foot, E_occ = π·Σ F_i·L_i (its
- * `occluderIrradiance`; src/estimate/occluderIrradiance.ts): each plane face modelled as a
+ * `occluderIrradiance`; src/estimate/occluderIrradiance.ts), and the sky they hide there is
+ * taken out of its "before" (`skyVisibilityBefore` = 1 − Σ F_i): each plane face modelled as a
  * Lambertian surface of albedo DEFAULT_SURFACE_ALBEDO under the estimate (faces measured in the
  * frame are left out here). The form factors are recomputed when the object moves or the planes
  * change, the radiance when the estimate does. Without planes the term is off: the plain catcher.
@@ -215,6 +216,7 @@ export class AugmentedView {
   private updateOccluderLight(): void {
     if (!this.planesKnown || !this.occluderLightOn) {
       this.catcher.occluderIrradiance = null;
+      this.catcher.skyVisibilityBefore = 1;
       return;
     }
     const n = this.groundNormalWorld;
@@ -229,6 +231,9 @@ export class AugmentedView {
     // adds nothing rather than making the catcher throw.
     for (let c = 0; c < 3; c++) if (!(e[c]! >= 0) || !Number.isFinite(e[c]!)) e[c] = 0;
     this.catcher.occluderIrradiance = e;
+    // The sky the planes hide is what their light replaces: V*_s = 1 − Σ F_i before the object
+    // (as bench/augment's catcher rows; else the hidden sky would be counted twice).
+    this.catcher.skyVisibilityBefore = Math.max(0, 1 - this.surfaces.blocked);
   }
 
   setObjectContent(object: Object3D, scale = 1): void {

@@ -5,8 +5,9 @@
  * the core (src/estimate/occluderIrradiance.ts, whose own test checks it against the closed-form
  * form factor of a wall) from the manifest's planes, the object's foot and the estimate the page
  * reports in the same event (filtered E⊥sun, E⊥sky, ŝ and the patches' radiances; faces modelled
- * with DEFAULT_SURFACE_ALBEDO). It follows the object when it moves, goes off (null) when the page
- * switches it off, and a recording without planes leaves it null (the plain Eq. 15 catcher).
+ * with DEFAULT_SURFACE_ALBEDO), and the catcher's V*_s is 1 − Σ F_i there (the sky the planes' light
+ * replaces). It follows the object when it moves, goes off (null, V*_s 1) when the page
+ * switches it off, and a recording without planes leaves it null and V*_s 1 (the plain Eq. 15 catcher).
  *
  * Tolerance: 1e-9 relative. The page and Node run the same double-precision arithmetic on the same
  * inputs (the snapshot's numbers pass through JSON exactly); the catcher keeps the value in a
@@ -38,6 +39,7 @@ import {
 interface Seen {
   estimate: LumbraEstimate;
   occluderIrradiance: Vec3 | null;
+  skyVisibilityBefore: number;
 }
 
 /** At the next estimate that has one: the page's snapshot and the catcher's value, read together. */
@@ -51,7 +53,11 @@ async function nextEstimate(page: Page): Promise<Seen> {
           api.events.removeEventListener('estimate', listener);
           resolve(
             JSON.parse(
-              JSON.stringify({ estimate: api.estimate, occluderIrradiance: api.occluderIrradiance() }),
+              JSON.stringify({
+                estimate: api.estimate,
+                occluderIrradiance: api.occluderIrradiance(),
+                skyVisibilityBefore: api.catcherSkyVisibilityBefore(),
+              }),
             ) as Seen,
           );
         };
@@ -60,12 +66,16 @@ async function nextEstimate(page: Page): Promise<Seen> {
   );
 }
 
-/** E_occ from the core, in Node, at `footWorld` on level ground under the page's estimate. */
-function expectedAt(manifest: RecordingManifest, footWorld: Vec3, e: LumbraEstimate): Vec3 {
+function coreAt(manifest: RecordingManifest, footWorld: Vec3): OccluderIrradianceAt {
   const at = new OccluderIrradianceAt();
   at.setPolygons(manifestPolygons(manifest));
   at.setPoint(footWorld, manifest.ground_plane.normal);
-  return at.irradiance(
+  return at;
+}
+
+/** E_occ from the core, in Node, at `footWorld` on level ground under the page's estimate. */
+function expectedAt(manifest: RecordingManifest, footWorld: Vec3, e: LumbraEstimate): Vec3 {
+  return coreAt(manifest, footWorld).irradiance(
     {
       sunIrradiance: e.sunIrradiance,
       skyIrradiance: e.skyIrradiance,
@@ -114,6 +124,8 @@ describe("the catcher takes the recording's planes' light", () => {
     // The courtyard's walls hide ~37 % of the hemisphere there: their light is not negligible.
     expect(expected[1]).toBeGreaterThan(0.05 * first.estimate.skyIrradiance[1]!);
     expectSame(first.occluderIrradiance, expected);
+    // … and the sky the planes hide taken out of the catcher's "before": V*_s = 1 − Σ F_i.
+    expect(Math.abs(first.skyVisibilityBefore - (1 - coreAt(manifest, foot).blocked))).toBeLessThan(1e-9);
 
     // Moved 2.3 m west and 1 m south, nearer plane 13 (its share 0.13 instead of 0.07).
     const moved: Vec3 = [-2, 0, -2];
@@ -124,10 +136,12 @@ describe("the catcher takes the recording's planes' light", () => {
       0.02,
     );
     expectSame(after.occluderIrradiance, expectedMoved);
+    expect(Math.abs(after.skyVisibilityBefore - (1 - coreAt(manifest, moved).blocked))).toBeLessThan(1e-9);
 
     // Switched off: the plain catcher; back on: the value again.
     await page.evaluate(() => window.lumbra!.setOccluderLight(false));
     expect(await page.evaluate(() => window.lumbra!.occluderIrradiance())).toBeNull();
+    expect(await page.evaluate(() => window.lumbra!.catcherSkyVisibilityBefore())).toBe(1);
     await page.evaluate(() => window.lumbra!.setOccluderLight(true));
     const again = await nextEstimate(page);
     expectSame(again.occluderIrradiance, expectedAt(manifest, moved, again.estimate));
@@ -151,6 +165,7 @@ describe("the catcher takes the recording's planes' light", () => {
     const seen = await nextEstimate(page);
     expect(seen.estimate.hasEstimate).toBe(true);
     expect(seen.occluderIrradiance).toBeNull();
+    expect(seen.skyVisibilityBefore).toBe(1);
     expect(errors).toEqual([]);
   }, 180_000);
 });

@@ -220,6 +220,18 @@ describe('the demo on the bundled sample', () => {
     expect(withBounce.rOverG).toBeGreaterThan(1.2 * inSun.rOverG);
     expect(Math.abs(withBounce.bOverG / inSun.bOverG - 1)).toBeLessThan(0.05);
     await page.evaluate(() => window.lumbra!.setCasterAlbedo(null));
+    // With the planes' light on (the app's default with the sample's planes), for the record: the
+    // walls' light lifts the shadow (occluderLight.test.ts checks the value the catcher takes).
+    await page.evaluate(() => window.lumbra!.setOccluderLight(true));
+    const withWalls = await shadowRatios(page);
+    const walls = await page.evaluate(() => [
+      window.lumbra!.occluderIrradiance(),
+      window.lumbra!.catcherSkyVisibilityBefore(),
+    ]);
+    console.log(
+      `shadow in the sun with the planes' light (E_occ ${JSON.stringify(walls[0])}, V*_s ${Number(walls[1]).toFixed(4)}): core ${withWalls.coreR.toFixed(3)} ${withWalls.coreG.toFixed(3)} ${withWalls.coreB.toFixed(3)}; r/g ${withWalls.rOverG.toFixed(3)}, b/g ${withWalls.bOverG.toFixed(3)}`,
+    );
+    await page.evaluate(() => window.lumbra!.setOccluderLight(false));
 
     const cloudy = await playTo(page, 130, 160);
     const underCloud = await shadowRatios(page);

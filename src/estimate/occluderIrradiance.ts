@@ -39,7 +39,8 @@ export function occluderIrradiance(
 ): Rgb {
   if (!(albedo >= 0 && albedo <= 1)) throw new RangeError(`surface albedo ${albedo} is not in [0, 1]`);
   target[0] = target[1] = target[2] = 0;
-  for (const o of seen) {
+  for (let i = 0; i < seen.length; i++) {
+    const o = seen[i]!;
     const l =
       measuredRadiance?.(o.index, o.seenSideNormalWorld) ??
       modelledSurfaceRadiance(light, o.seenSideNormalWorld, albedo, modelled);

@@ -22,7 +22,12 @@
  *   patchSkyVisibility on the file, and the command line's `lumbra estimate --recording`, give
  *   the app's V (to 1e-9, and to the command line's four decimals);
  * - the estimate on a clear frame: E⊥sun/E⊥sky within 15 % of the ground truth per channel (the
- *   tolerance of xrMode.test.ts), where V = 1 (no planes) is predicted to be off by > 50 %.
+ *   tolerance of xrMode.test.ts), where V = 1 (no planes) is predicted to be off by > 50 %;
+ * - the shadow catcher's planes' light at the object's foot (`occluderIrradiance`, and
+ *   `skyVisibilityBefore` = 1 − Σ F_i): the core's OccluderIrradianceAt on the recording's planes,
+ *   the object's anchored point and the estimate the page reported in the same event, within 1e-6
+ *   relative (the ground normal comes from a float32 hit pose, normalised by three.js in the page
+ *   and by a division here).
  */
 import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
@@ -30,7 +35,13 @@ import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
 import type { LumbraXrState } from '../../../app/src/xr/xrState.js';
-import { patchSkyVisibility } from '../../../src/index.js';
+import {
+  DEFAULT_SURFACE_ALBEDO,
+  manifestPolygons,
+  OccluderIrradianceAt,
+  patchSkyVisibility,
+  type Vec3,
+} from '../../../src/index.js';
 import { readRecording } from '../../../src/node/recordingFiles.js';
 import { lumbra } from '../../cli/cliHarness.js';
 import {
@@ -38,6 +49,7 @@ import {
   collectedEstimates,
   collectEstimates,
   discCentreWorld,
+  type LumbraEstimate,
   sampleManifest,
   waitForApi,
 } from '../appHarness.js';
@@ -54,6 +66,7 @@ import {
 
 const manifest = sampleManifest();
 const frame0 = manifest.frames[0]!;
+const UP: Vec3 = [0, 1, 0];
 const WALLS: EmulatedWall[] = [
   { atZ: 2, x0: -6, x1: 6, heightM: 7 },
   { atZ: -9, x0: -6, x1: 6, heightM: 3.5 },
@@ -173,6 +186,30 @@ describe('AR mode with plane detection (emulated)', () => {
         expect(Math.abs(e.sunIrradiance[c]! / e.skyIrradiance[c]! / truthRatio - 1)).toBeLessThan(0.15);
       }
     }
+    // The planes' light on the catcher at the object's foot, read in one estimate event with the
+    // estimate it was computed from (checked against the core below, on the recording's planes).
+    const atObject = await page.evaluate(
+      () =>
+        new Promise<{ estimate: LumbraEstimate; irradiance: Vec3 | null; skyVisibilityBefore: number }>(
+          (resolve) => {
+            const api = window.lumbra!;
+            const listener = (): void => {
+              if (!api.estimate.hasEstimate) return;
+              api.events.removeEventListener('estimate', listener);
+              resolve(
+                JSON.parse(
+                  JSON.stringify({
+                    estimate: api.estimate,
+                    irradiance: api.occluderIrradiance(),
+                    skyVisibilityBefore: api.catcherSkyVisibilityBefore(),
+                  }),
+                ),
+              );
+            };
+            api.events.addEventListener('estimate', listener);
+          },
+        ),
+    );
     const e = estimates.at(-1)!;
     console.log(
       `AR planes (emulated): E⊥sun/E⊥sky ${[0, 1, 2].map((c) => (e.sunIrradiance[c]! / e.skyIrradiance[c]!).toFixed(3)).join(' ')}, truth ${[0, 1, 2].map((c) => (gt.sun_irradiance![c]! / gt.sky_irradiance![c]!).toFixed(3)).join(' ')}`,
@@ -213,6 +250,33 @@ describe('AR mode with plane detection (emulated)', () => {
       expect(cli.stderr).toContain(`${patch.id} ${ar.skyVisibility.toFixed(4)} (planes)`);
     }
     console.log(`AR recording with planes: ${cli.stderr.trim().split('\n')[0]}`);
+    // E_occ at the object's foot: the core on the planes the app used (the file's), the object's
+    // anchored point and the hit test's ground normal (the patches', normalised as three.js does).
+    const objectWorld = (await xrState(page)).placed.find((p) => p.role === 'object')!.positionWorld;
+    const hitNormal = recorded.patches[0]!.shape.type === 'disc' ? recorded.patches[0]!.shape.normal : UP;
+    const length = Math.hypot(...hitNormal);
+    const at = new OccluderIrradianceAt();
+    at.setPolygons(manifestPolygons(recorded));
+    at.setPoint(objectWorld, [hitNormal[0] / length, hitNormal[1] / length, hitNormal[2] / length]);
+    const ae = atObject.estimate;
+    const expectedOcc = at.irradiance(
+      {
+        sunIrradiance: ae.sunIrradiance,
+        skyIrradiance: ae.skyIrradiance,
+        sunDirectionWorld: ae.sunDirectionWorld,
+        groundRadianceLit: ae.groundRadianceLit,
+        groundRadianceShadow: ae.groundRadianceShadow,
+      },
+      DEFAULT_SURFACE_ALBEDO,
+    );
+    console.log(
+      `AR planes (emulated): E_occ at the object ${atObject.irradiance?.map((x) => x.toFixed(5)).join(' ')} (core ${expectedOcc.map((x) => x.toFixed(5)).join(' ')}), V*_s ${atObject.skyVisibilityBefore.toFixed(4)}`,
+    );
+    expect(atObject.irradiance).not.toBeNull();
+    expect(expectedOcc[1]).toBeGreaterThan(0.05 * ae.skyIrradiance[1]!);
+    for (let c = 0; c < 3; c++)
+      expect(Math.abs(atObject.irradiance![c]! - expectedOcc[c]!)).toBeLessThan(1e-6 * expectedOcc[c]!);
+    expect(Math.abs(atObject.skyVisibilityBefore - (1 - at.blocked))).toBeLessThan(1e-6);
     await endSessionAndExpectFreed(page, before, errors);
     await context.close();
   }, 480_000);

@@ -226,6 +226,8 @@ async function main(): Promise<void> {
     objectKind: kindParam && OBJECT_KINDS.includes(kindParam) ? kindParam : 'apple',
     objectScale: numberParam('scale', params.get('mode') === 'camera' ? 1 : 2, 0.05, 50),
   });
+  // `surfaces=off`: the catcher without the planes' light (for renders without bounce light).
+  if (params.get('surfaces') === 'off') app.view.setOccluderLightOn(false);
   window.lumbra = app.api;
   markStartup('app-ready');
   wireControls(app);

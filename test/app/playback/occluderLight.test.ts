@@ -7,7 +7,7 @@
  * reports in the same event (filtered E⊥sun, E⊥sky, ŝ and the patches' radiances; faces modelled
  * with DEFAULT_SURFACE_ALBEDO), and the catcher's V*_s is 1 − Σ F_i there (the sky the planes' light
  * replaces). It follows the object when it moves, goes off (null, V*_s 1) when the page
- * switches it off, and a recording without planes leaves it null and V*_s 1 (the plain Eq. 15 catcher).
+ * switches it off (`setOccluderLight(false)`, or `surfaces=off` in the URL), and a recording without planes leaves it null and V*_s 1 (the plain Eq. 15 catcher).
  *
  * Tolerance: 1e-9 relative. The page and Node run the same double-precision arithmetic on the same
  * inputs (the snapshot's numbers pass through JSON exactly); the catcher keeps the value in a
@@ -145,6 +145,21 @@ describe("the catcher takes the recording's planes' light", () => {
     await page.evaluate(() => window.lumbra!.setOccluderLight(true));
     const again = await nextEstimate(page);
     expectSame(again.occluderIrradiance, expectedAt(manifest, moved, again.estimate));
+    expect(errors).toEqual([]);
+  }, 180_000);
+
+  it("surfaces=off in the URL: the sample without the planes' light", async () => {
+    const off = await harness.openPage(
+      appPath({ pace: 'every-frame', sky: '8', surfaces: 'off' }),
+      APP_VIEWPORT,
+    );
+    off.on('pageerror', (error) => errors.push(error.message));
+    await waitForApi(off, "api.mode === 'playback' && api.frame >= 0");
+    const seen = await nextEstimate(off);
+    expect(seen.estimate.hasEstimate).toBe(true);
+    expect(seen.occluderIrradiance).toBeNull();
+    expect(seen.skyVisibilityBefore).toBe(1);
+    await off.close();
     expect(errors).toEqual([]);
   }, 180_000);
 

@@ -82,6 +82,8 @@ export class AugmentedView {
   private planesKnown = false;
   private occluderLightOn = true;
   private readonly objectFoot: Vec3 = [0, 0, 0];
+  /** Whether placeObject has given the foot (AR: planes may come before the object's tap). */
+  private objectPlaced = false;
   private readonly groundNormalWorld: Vec3 = [0, 1, 0];
   private readonly occluderIrradiance: Vec3 = [0, 0, 0];
   /** The last estimate's light for the modelled faces (copies); hasLight false before one. */
@@ -172,6 +174,7 @@ export class AugmentedView {
     this.catcher.updateMatrixWorld(true);
     this.rig.invalidateShadows();
     for (let c = 0; c < 3; c++) this.objectFoot[c] = pointWorld[c]!;
+    this.objectPlaced = true;
     this.updateOccluderLight();
   }
 
@@ -214,7 +217,7 @@ export class AugmentedView {
 
   /** The catcher's E_occ from the planes, the object's foot and the last estimate. */
   private updateOccluderLight(): void {
-    if (!this.planesKnown || !this.occluderLightOn) {
+    if (!this.planesKnown || !this.occluderLightOn || !this.objectPlaced) {
       this.catcher.occluderIrradiance = null;
       this.catcher.skyVisibilityBefore = 1;
       return;

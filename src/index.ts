@@ -156,6 +156,7 @@ export {
   RECORDING_MANIFEST_FILE,
   frameTimeMs,
   parseUtcTimeMs,
+  recordingIsDirectLightOnly,
   stringifyRecording,
   type DiscShape,
   type GroundPlane,

@@ -25,6 +25,7 @@ import type { Rgb } from '../radiometry/rgb.js';
 import { frameSunDirectionWorld } from '../recording/frameSun.js';
 import {
   frameTimeMs,
+  recordingIsDirectLightOnly,
   type RecordingFrame,
   type RecordingManifest,
   type RecordingPlane,
@@ -214,6 +215,11 @@ export async function runRecordingEstimate(
     throw new CliError(
       "--surface-light: needs --ground-albedo (the patches reflect ρ_g times the surfaces' light)",
       EXIT.usage,
+    );
+  if (surfaceLight && recordingIsDirectLightOnly(manifest))
+    io.stderr.write(
+      'lumbra estimate: --surface-light: the recording says its frames hold direct light only (app.light_transport "direct"): ' +
+        'the light the planes would reflect is not in its pixels, and taking it off biases the estimate\n',
     );
   // Where V_s came from is said when there is a choice (planes, or a source asked for); a
   // recording with neither keeps stderr for problems.

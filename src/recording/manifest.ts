@@ -271,3 +271,12 @@ function formatJson(value: unknown, indent: string): string {
   }
   return JSON.stringify(value) ?? 'null';
 }
+
+/**
+ * Whether the recording says its frames hold direct light only (`app.light_transport` is
+ * "direct": a generator's renders without interreflection, as the bundled sample's). Light that
+ * real surfaces reflect (src/estimate/occluderBounce.ts) is then not in its pixels.
+ */
+export function recordingIsDirectLightOnly(manifest: Pick<RecordingManifest, 'app'>): boolean {
+  return manifest.app?.['light_transport'] === 'direct';
+}

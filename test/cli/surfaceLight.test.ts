@@ -5,7 +5,7 @@
  * was read as sun), a plane no patch sees changes nothing (the same CSV, byte for byte), and what
  * it needs is asked for with a clear message.
  */
-import { cpSync, mkdtempSync, writeFileSync } from 'node:fs';
+import { cpSync, mkdtempSync, readFileSync, writeFileSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import { parse } from 'csv-parse/sync';
@@ -70,5 +70,30 @@ describe('lumbra estimate --surface-light', () => {
     const image = await lumbra(['estimate', '--image', 'x.png', '--surface-light']);
     expect(image.code).toBe(2);
     expect(image.stderr).toMatch(/apply to --recording only/);
+    // Nothing said about light transport when the recording does not state it.
+    expect(lit.stderr).not.toMatch(/direct light only/);
+  }, 120_000);
+
+  it('warns when the recording says its frames hold direct light only', async () => {
+    const dir = mkdtempSync(join(tmpdir(), 'lumbra-surface-light-direct-'));
+    cpSync(tiny, dir, { recursive: true });
+    const manifestFile = join(dir, 'recording.json');
+    const manifest = JSON.parse(readFileSync(manifestFile, 'utf8')) as { app?: Record<string, unknown> };
+    manifest.app = { ...(manifest.app ?? { name: 'test' }), light_transport: 'direct' };
+    writeFileSync(manifestFile, JSON.stringify(manifest));
+    const wall = planesFile(dir, 'wall.json', 0, 2);
+    const run = await lumbra([
+      'estimate',
+      '--recording',
+      dir,
+      '--raw',
+      '--ground-albedo',
+      '0.3',
+      '--planes',
+      wall,
+      '--surface-light',
+    ]);
+    expect(run.code).toBe(0);
+    expect(run.stderr).toMatch(/--surface-light: the recording says its frames hold direct light only/);
   }, 120_000);
 });

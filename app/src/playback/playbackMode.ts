@@ -19,6 +19,7 @@
 import {
   frameSunDirectionWorld,
   frameTimeMs,
+  recordingIsDirectLightOnly,
   type RecordingFrame,
   type RecordingManifest,
   type Vec3,
@@ -119,8 +120,10 @@ export class PlaybackMode implements AppMode {
     app.pipeline.setPatches(this.ownPatches);
     const { view } = app;
     view.setGroundPlane(manifest.ground_plane);
-    // A version 3 recording's planes (walls, boxes, a bank): their light on the catcher.
-    view.setPlanes(manifest.planes ?? null);
+    // A version 3 recording's planes (walls, boxes, a bank): their light on the catcher, unless
+    // the recording says its frames hold direct light only (the bundled sample's renders): that
+    // light is not in their real shadows, so the virtual one would be lighter than those.
+    view.setPlanes(recordingIsDirectLightOnly(manifest) ? null : (manifest.planes ?? null));
     view.setPatchOutlines(own ? manifest.patches : []);
     view.camera.setIntrinsics(first.camera.intrinsics).setWorldFromCamera(first.camera.world_from_camera);
     app.fitCanvas(first.camera.intrinsics.width, first.camera.intrinsics.height);

@@ -36,6 +36,9 @@ DURATION_S = 11.0
 CLOUD_START_S, CLOUD_END_S, CLOUD_EDGE_S = 3.0, 6.6, 0.6
 INTRINSICS = Intrinsics(480, 270, 66.0)
 JPEG_QUALITY = 85
+#: render.py's sun and sky renders are direct light only (no interreflection); the manifest says
+#: so (`app.light_transport`), and readers then leave out the light real surfaces would reflect.
+LIGHT_TRANSPORT = "direct"
 
 
 def generate(out_dir: Path, seed: int = 20260621, spp_sun: int = 16, spp_sky: int = 64, n_frames: int | None = None, intr: Intrinsics = INTRINSICS, command: str = "") -> Path:
@@ -80,7 +83,7 @@ def generate(out_dir: Path, seed: int = 20260621, spp_sun: int = 16, spp_sky: in
         f"south wall's shadow. The open sunlit paving around world {np.round(points['virtual_object'], 2).tolist()} is free for a "
         "virtual object. Ground truth per frame in the frame's own linear units."
     )
-    app = {"name": "lumbra-scenes", "version": "1", "renderer": "Mitsuba 3.9.1 llvm_ad_rgb", "seed": seed, "command": command, "virtual_object_world": str(np.round(points["virtual_object"], 3).tolist())}
+    app = {"name": "lumbra-scenes", "version": "1", "renderer": "Mitsuba 3.9.1 llvm_ad_rgb", "light_transport": LIGHT_TRANSPORT, "seed": seed, "command": command, "virtual_object_world": str(np.round(points["virtual_object"], 3).tolist())}
     write_manifest(out_dir, manifest(SITE, patches, frames, description, app, planes=scene_planes(spec)))
     return out_dir
 
@@ -95,10 +98,19 @@ def _courtyard(seed: int, n: int):
 def add_planes(out_dir: Path, seed: int = 20260621) -> Path:
     """Give an already rendered sample its courtyard's boxes as `planes` (version 3) without
     rendering again: the frames do not depend on the planes, so the result is what `generate`
-    writes. The sample was rendered before version 3 existed; this upgrades it in seconds."""
+    writes (`app.light_transport` included). The sample was rendered before version 3 existed;
+    this upgrades it in seconds."""
     doc = json.loads((out_dir / "recording.json").read_text())
     _, spec, _ = _courtyard(seed, len(doc["frames"]))
     doc["version"] = 3
+    # `light_transport` right after `renderer`, where `generate` writes it.
+    app = {}
+    for key, value in doc["app"].items():
+        if key != "light_transport":
+            app[key] = value
+        if key == "renderer":
+            app["light_transport"] = LIGHT_TRANSPORT
+    doc["app"] = app
     doc["planes"] = scene_planes(spec)
     write_manifest(out_dir, doc)
     return out_dir

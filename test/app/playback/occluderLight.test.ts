@@ -1,13 +1,17 @@
 /**
- * The planes' light on the shadow catcher in playback (app/src/view/augmentedView.ts): the bundled
- * sample (version 3: its courtyard's walls, bench and planter are 36 `planes`) plays, and the
+ * The planes' light on the shadow catcher in playback (app/src/view/augmentedView.ts). The bundled
+ * sample (version 3: its courtyard's walls, bench and planter are 36 `planes`) says its renders
+ * hold direct light only (`app.light_transport` "direct"), so the app leaves the planes' light out
+ * there: its real shadows have none. The same recording without that statement (its first 30
+ * frames, opened as a folder) is what a real recording with planes is, and there the
  * catcher's `occluderIrradiance` the app sets equals E_occ = π·Σ F_i·L_i computed here in Node by
  * the core (src/estimate/occluderIrradiance.ts, whose own test checks it against the closed-form
  * form factor of a wall) from the manifest's planes, the object's foot and the estimate the page
  * reports in the same event (filtered E⊥sun, E⊥sky, ŝ and the patches' radiances; faces modelled
  * with DEFAULT_SURFACE_ALBEDO), and the catcher's V*_s is 1 − Σ F_i there (the sky the planes' light
  * replaces). It follows the object when it moves, goes off (null, V*_s 1) when the page
- * switches it off (`setOccluderLight(false)`, or `surfaces=off` in the URL), and a recording without planes leaves it null and V*_s 1 (the plain Eq. 15 catcher).
+ * switches it off (`setOccluderLight(false)`, or `surfaces=off` in the URL), and a recording
+ * without planes leaves it null and V*_s 1 (the plain Eq. 15 catcher).
  *
  * Tolerance: 1e-9 relative. The page and Node run the same double-precision arithmetic on the same
  * inputs (the snapshot's numbers pass through JSON exactly); the catcher keeps the value in a
@@ -92,6 +96,40 @@ function expectSame(actual: Vec3 | null, expected: Vec3): void {
   for (let c = 0; c < 3; c++) expect(Math.abs(actual![c]! - expected[c]!)).toBeLessThan(1e-9 * expected[c]!);
 }
 
+/** The sample's first `frames` frames as a recording folder under `dir`, its manifest changed by `edit`. */
+function sampleFolder(
+  dir: string,
+  name: string,
+  frames: number,
+  edit: (m: RecordingManifest) => RecordingManifest,
+): string {
+  const sample = sampleManifest();
+  const manifest = edit({ ...sample, frames: sample.frames.slice(0, frames) });
+  const folder = join(dir, name);
+  mkdirSync(join(folder, 'frames'), { recursive: true });
+  writeFileSync(join(folder, 'recording.json'), JSON.stringify(manifest));
+  for (const f of manifest.frames) copyFileSync(join(SAMPLE_DIR, f.image!), join(folder, f.image!));
+  return folder;
+}
+
+/** Opens a recording folder in the page and waits until it plays. */
+async function openFolder(page: Page, folder: string, frames: number): Promise<void> {
+  await page.locator('#open-recording').setInputFiles(folder);
+  await page.waitForFunction(
+    (count) =>
+      new RegExp(`^frame \\d+/${count} `).test(document.getElementById('frame-label')!.textContent ?? ''),
+    frames,
+    { timeout: 30_000 },
+  );
+}
+
+/** The sample as a recording whose frames would hold bounce light: no `app.light_transport`. */
+const withBounce = (m: RecordingManifest): RecordingManifest => {
+  const { light_transport: _direct, ...app } = m.app!;
+  return { ...m, app: { ...app, name: app.name } };
+};
+const BOUNCE_FRAMES = 30;
+
 describe("the catcher takes the recording's planes' light", () => {
   let harness: BrowserHarness;
   let page: Page;
@@ -111,9 +149,19 @@ describe("the catcher takes the recording's planes' light", () => {
     rmSync(dir, { recursive: true, force: true });
   });
 
-  it("the sample: E_occ at the object's foot as the core computes it, following the object", async () => {
-    const manifest = sampleManifest();
+  it("the bundled sample: direct light only, so no planes' light", async () => {
+    expect(sampleManifest().app!['light_transport']).toBe('direct');
+    const seen = await nextEstimate(page);
+    expect(seen.estimate.hasEstimate).toBe(true);
+    expect(seen.occluderIrradiance).toBeNull();
+    expect(seen.skyVisibilityBefore).toBe(1);
+    expect(errors).toEqual([]);
+  }, 180_000);
+
+  it("with bounce light: E_occ at the object's foot as the core computes it, following the object", async () => {
+    const manifest = withBounce(sampleManifest());
     expect(manifest.planes?.length).toBe(36);
+    await openFolder(page, sampleFolder(dir, 'bounce', BOUNCE_FRAMES, withBounce), BOUNCE_FRAMES);
     // Where the app places the object: the recording's app.virtual_object_world.
     const foot = JSON.parse(String(manifest.app!['virtual_object_world'])) as Vec3;
     const first = await nextEstimate(page);
@@ -148,13 +196,14 @@ describe("the catcher takes the recording's planes' light", () => {
     expect(errors).toEqual([]);
   }, 180_000);
 
-  it("surfaces=off in the URL: the sample without the planes' light", async () => {
+  it("surfaces=off in the URL: no planes' light, bounce or not", async () => {
     const off = await harness.openPage(
       appPath({ pace: 'every-frame', sky: '8', surfaces: 'off' }),
       APP_VIEWPORT,
     );
     off.on('pageerror', (error) => errors.push(error.message));
     await waitForApi(off, "api.mode === 'playback' && api.frame >= 0");
+    await openFolder(off, join(dir, 'bounce'), BOUNCE_FRAMES);
     const seen = await nextEstimate(off);
     expect(seen.estimate.hasEstimate).toBe(true);
     expect(seen.occluderIrradiance).toBeNull();
@@ -164,19 +213,11 @@ describe("the catcher takes the recording's planes' light", () => {
   }, 180_000);
 
   it('a recording without planes: null, the plain catcher', async () => {
-    const sample = sampleManifest();
-    const { planes: _planes, ...withoutPlanes } = sample;
-    const manifest: RecordingManifest = { ...withoutPlanes, version: 2, frames: sample.frames.slice(0, 3) };
-    const folder = join(dir, 'no-planes');
-    mkdirSync(join(folder, 'frames'), { recursive: true });
-    writeFileSync(join(folder, 'recording.json'), JSON.stringify(manifest));
-    for (const f of manifest.frames) copyFileSync(join(SAMPLE_DIR, f.image!), join(folder, f.image!));
-    await page.locator('#open-recording').setInputFiles(folder);
-    await page.waitForFunction(
-      () => /^frame \d\/3 /.test(document.getElementById('frame-label')!.textContent ?? ''),
-      undefined,
-      { timeout: 30_000 },
-    );
+    const folder = sampleFolder(dir, 'no-planes', 3, (m) => {
+      const { planes: _planes, ...withoutPlanes } = withBounce(m);
+      return { ...withoutPlanes, version: 2 };
+    });
+    await openFolder(page, folder, 3);
     const seen = await nextEstimate(page);
     expect(seen.estimate.hasEstimate).toBe(true);
     expect(seen.occluderIrradiance).toBeNull();

@@ -190,16 +190,14 @@ describe('the demo on the bundled sample', () => {
   it('shows the virtual shadow with the predicted colour in the sun, and fainter under the cloud', async () => {
     const sunny = await playTo(page, 30, 60);
     expect(sunny.status).not.toBe('held');
-    // The app's catcher adds the apple's reflected light (its casterAlbedo, the apple's red) and
-    // the courtyard's walls' light (occluderIrradiance, from the sample's planes): both taken out
-    // here, the catcher is the plain Eq. 15 one whose colour the prediction is.
+    // The app's catcher adds the apple's reflected light (its casterAlbedo, the apple's red):
+    // taken out here, the catcher is the plain Eq. 15 one whose colour the prediction is. The
+    // courtyard's walls' light (the planes' occluderIrradiance) is not there: the sample says its
+    // frames hold direct light only (app.light_transport), so its real shadows have none.
     const apple = await page.evaluate(() => window.lumbra!.casterAlbedo());
     expect(apple).not.toBeNull();
-    expect(await page.evaluate(() => window.lumbra!.occluderIrradiance())).not.toBeNull();
-    await page.evaluate(() => {
-      window.lumbra!.setCasterAlbedo(null);
-      window.lumbra!.setOccluderLight(false);
-    });
+    expect(await page.evaluate(() => window.lumbra!.occluderIrradiance())).toBeNull();
+    await page.evaluate(() => window.lumbra!.setCasterAlbedo(null));
     const inSun = await shadowRatios(page);
     const predicted = predictedShadowRatio(sunny);
     console.log(
@@ -220,18 +218,6 @@ describe('the demo on the bundled sample', () => {
     expect(withBounce.rOverG).toBeGreaterThan(1.2 * inSun.rOverG);
     expect(Math.abs(withBounce.bOverG / inSun.bOverG - 1)).toBeLessThan(0.05);
     await page.evaluate(() => window.lumbra!.setCasterAlbedo(null));
-    // With the planes' light on (the app's default with the sample's planes), for the record: the
-    // walls' light lifts the shadow (occluderLight.test.ts checks the value the catcher takes).
-    await page.evaluate(() => window.lumbra!.setOccluderLight(true));
-    const withWalls = await shadowRatios(page);
-    const walls = await page.evaluate(() => [
-      window.lumbra!.occluderIrradiance(),
-      window.lumbra!.catcherSkyVisibilityBefore(),
-    ]);
-    console.log(
-      `shadow in the sun with the planes' light (E_occ ${JSON.stringify(walls[0])}, V*_s ${Number(walls[1]).toFixed(4)}): core ${withWalls.coreR.toFixed(3)} ${withWalls.coreG.toFixed(3)} ${withWalls.coreB.toFixed(3)}; r/g ${withWalls.rOverG.toFixed(3)}, b/g ${withWalls.bOverG.toFixed(3)}`,
-    );
-    await page.evaluate(() => window.lumbra!.setOccluderLight(false));
 
     const cloudy = await playTo(page, 130, 160);
     const underCloud = await shadowRatios(page);
@@ -242,7 +228,6 @@ describe('the demo on the bundled sample', () => {
     // apple's overhang, where little sky reaches (measured: core 0.59 vs 0.05, 354 vs ~1000 pixels).
     expect(underCloud.deepPixels).toBeLessThan(0.5 * inSun.deepPixels);
     expect(underCloud.coreG).toBeGreaterThan(inSun.coreG + 0.2);
-    await page.evaluate(() => window.lumbra!.setOccluderLight(true));
     expect(errors).toEqual([]);
   }, 240_000);
 });

@@ -18,6 +18,7 @@ import type { Page } from 'playwright-core';
 import { startBrowserHarness, type BrowserHarness } from '../test/browser/harness.js';
 import type { AutoLivePhase } from './autoLive/autoLivePage.js';
 import { machineDescription, median } from './benchTools.js';
+import { callScenario, type TraceEvent } from './sampling/pageScenario.js';
 
 const arg = (name: string, fallback: number): number => {
   const i = process.argv.indexOf(name);
@@ -25,27 +26,6 @@ const arg = (name: string, fallback: number): number => {
 };
 const FRAMES = arg('--frames', 240);
 const ROUNDS = arg('--rounds', 3);
-
-interface TraceEvent {
-  name: string;
-  ph: string;
-  pid: number;
-  tid: number;
-  ts: number;
-  dur?: number;
-  tdur?: number;
-  args?: { name?: string; data?: { message?: string } };
-}
-
-async function call<T>(page: Page, name: string, ...args: unknown[]): Promise<T> {
-  return page.evaluate(
-    ([n, a]) =>
-      (window as unknown as { scenarios: Record<string, (...x: unknown[]) => unknown> }).scenarios[n]!(
-        ...(a as unknown[]),
-      ),
-    [name, args] as const,
-  ) as Promise<T>;
-}
 
 /** Runs `phase` under a trace: its result and the main thread's CPU ms in top-level tasks. */
 async function traced<T>(
@@ -82,10 +62,10 @@ async function traced<T>(
 const harness = await startBrowserHarness();
 try {
   const page = await harness.openPage('/bench/autoLive/autoLivePage.html');
-  const size = await call<{ width: number; height: number }>(page, 'prepare', 12);
+  const size = await callScenario<{ width: number; height: number }>(page, 'prepare', 12);
   // Warm-up: the worker's and the page's JIT.
-  await call(page, 'runWorker', 60);
-  await call(page, 'runNaive', 20, 10);
+  await callScenario(page, 'runWorker', 60);
+  await callScenario(page, 'runNaive', 20, 10);
   const rounds: {
     workerMs: number;
     naiveMs: number;
@@ -99,12 +79,12 @@ try {
     statuses: string[];
   }[] = [];
   for (let r = 0; r < ROUNDS; r++) {
-    const empty = await traced(harness, page, () => call<AutoLivePhase>(page, 'runEmpty', FRAMES));
-    const worker = await traced(harness, page, () => call<AutoLivePhase>(page, 'runWorker', FRAMES));
+    const empty = await traced(harness, page, () => callScenario<AutoLivePhase>(page, 'runEmpty', FRAMES));
+    const worker = await traced(harness, page, () => callScenario<AutoLivePhase>(page, 'runWorker', FRAMES));
     // The naive way proposes as often as the worker way managed to.
     const everyFrames = Math.max(1, Math.round(FRAMES / Math.max(1, worker.result.proposals)));
     const naive = await traced(harness, page, () =>
-      call<AutoLivePhase>(page, 'runNaive', FRAMES, everyFrames),
+      callScenario<AutoLivePhase>(page, 'runNaive', FRAMES, everyFrames),
     );
     rounds.push({
       workerMs: (worker.cpuMs - empty.cpuMs) / FRAMES,
@@ -122,7 +102,7 @@ try {
       `round ${r + 1}: worker ${rounds.at(-1)!.workerMs.toFixed(3)} ms/frame, naive ${rounds.at(-1)!.naiveMs.toFixed(3)} ms/frame (${worker.result.proposals} proposals in ${FRAMES} frames)`,
     );
   }
-  await call(page, 'finish');
+  await callScenario(page, 'finish');
   const workerMs = median(rounds.map((r) => r.workerMs));
   const naiveMs = median(rounds.map((r) => r.naiveMs));
   const out = {

@@ -10,10 +10,10 @@
  *
  * `--baseline REF`: the GL calls of git revision REF's sampler are counted beside this tree's.
  */
-import type { Page } from 'playwright-core';
 import { startBrowserHarness } from '../test/browser/harness.js';
 import { fixtureSamplingArgs } from './sampling/fixtureArgs.js';
 import { exportBaseline } from './sampling/baselineTree.js';
+import { callScenario } from './sampling/pageScenario.js';
 
 const arg = (name: string, fallback: string): string => {
   const i = process.argv.indexOf(name);
@@ -34,16 +34,6 @@ interface Profile {
   nodes: ProfileNode[];
   samples: number[];
   timeDeltas: number[];
-}
-
-async function call<T>(page: Page, name: string, ...args: unknown[]): Promise<T> {
-  return page.evaluate(
-    ([n, a]) =>
-      (window as unknown as { scenarios: Record<string, (...x: unknown[]) => unknown> }).scenarios[n]!(
-        ...(a as unknown[]),
-      ),
-    [name, args] as const,
-  ) as Promise<T>;
 }
 
 /** Self ms by function name, and inclusive ms of the functions of files under src/gpu. */
@@ -103,11 +93,11 @@ const harness = await startBrowserHarness();
 try {
   const page = await harness.openPage('/bench/sampling/samplingPage.html');
   const args = fixtureSamplingArgs(WIDTH, HEIGHT);
-  await call(page, 'prepare', args);
+  await callScenario(page, 'prepare', args);
   if (BASELINE !== null) {
-    await call(page, 'loadBaseline', BASELINE.url);
+    await callScenario(page, 'loadBaseline', BASELINE.url);
     for (const mode of ['unpaced', 'paced'] as const) {
-      const counts = await call<{ perCallback: Record<string, number>; sampled: number }>(
+      const counts = await callScenario<{ perCallback: Record<string, number>; sampled: number }>(
         page,
         'countGlCalls',
         KIND,
@@ -122,7 +112,7 @@ try {
     }
   }
   for (const mode of ['unpaced', 'paced'] as const) {
-    const counts = await call<{ perCallback: Record<string, number>; sampled: number }>(
+    const counts = await callScenario<{ perCallback: Record<string, number>; sampled: number }>(
       page,
       'countGlCalls',
       KIND,
@@ -142,14 +132,14 @@ try {
     const cdp = await page.context().newCDPSession(page);
     await cdp.send('Profiler.enable');
     await cdp.send('Profiler.setSamplingInterval', { interval: 25 });
-    await call(page, 'runPhase', KIND, mode, 10, 'warm-up');
+    await callScenario(page, 'runPhase', KIND, mode, 10, 'warm-up');
     await cdp.send('Profiler.start');
-    await call(page, 'runPhase', KIND, mode, FRAMES, 'profile');
+    await callScenario(page, 'runPhase', KIND, mode, FRAMES, 'profile');
     const { profile } = (await cdp.send('Profiler.stop')) as { profile: Profile };
     await cdp.detach();
     summarise(profile, FRAMES);
   }
-  await call(page, 'finish');
+  await callScenario(page, 'finish');
 } finally {
   await harness.close();
 }

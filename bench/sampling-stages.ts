@@ -8,10 +8,10 @@
  *   node --import tsx bench/sampling-stages.ts [--repeats 40] [--callbacks 15] [--stages a,b]
  */
 import { loadavg } from 'node:os';
-import type { Page } from 'playwright-core';
 import { median } from './benchTools.js';
 import { startBrowserHarness } from '../test/browser/harness.js';
 import { fixtureSamplingArgs } from './sampling/fixtureArgs.js';
+import { callScenario, type TraceEvent } from './sampling/pageScenario.js';
 
 const arg = (name: string, fallback: string): string => {
   const i = process.argv.indexOf(name);
@@ -24,34 +24,13 @@ const STAGES = arg(
   'empty,gl:activeTexture,gl:bindFramebuffer,gl:useProgram,gl:disable,js:project,js:writeParams,gl:bindState,gl:uploadParams,gl:runFrame,gl:issueReadback,gl:isReady,submit,submit+poll',
 ).split(',');
 
-interface TraceEvent {
-  name: string;
-  ph: string;
-  pid: number;
-  tid: number;
-  ts: number;
-  dur?: number;
-  tdur?: number;
-  args?: { name?: string; data?: { message?: string } };
-}
-
-async function call<T>(page: Page, name: string, ...args: unknown[]): Promise<T> {
-  return page.evaluate(
-    ([n, a]) =>
-      (window as unknown as { scenarios: Record<string, (...x: unknown[]) => unknown> }).scenarios[n]!(
-        ...(a as unknown[]),
-      ),
-    [name, args] as const,
-  ) as Promise<T>;
-}
-
 const load = loadavg();
 const harness = await startBrowserHarness();
 try {
   const page = await harness.openPage('/bench/sampling/samplingPage.html');
   await harness.browser.startTracing(page, { categories: ['devtools.timeline', 'toplevel'] });
   const stages = ['empty', ...STAGES.filter((s) => s !== 'empty')];
-  const ran = await call<string[]>(
+  const ran = await callScenario<string[]>(
     page,
     'stageCosts',
     fixtureSamplingArgs(1280, 720),

@@ -26,6 +26,7 @@ import { preview } from 'vite';
 import { buildApp } from '../app/build.js';
 import { CHROMIUM_ARGS, CHROMIUM_PATH } from '../test/browser/harness.js';
 import { machineDescription, median } from './benchTools.js';
+import { type TraceEvent } from './sampling/pageScenario.js';
 
 const roundsArg = process.argv.indexOf('--rounds');
 const ROUNDS = roundsArg > 0 ? Number(process.argv[roundsArg + 1]) : 5;
@@ -81,18 +82,6 @@ function pageTimings(): Omit<RoundTimings, 'warnings'> {
     firstFrameFetch: frames[0] ? [frames[0].startTime, frames[0].responseEnd] : null,
     programs: (window as unknown as { lumbra: { stats(): { programs: number } } }).lumbra.stats().programs,
   };
-}
-
-interface TraceEvent {
-  name: string;
-  cat: string;
-  ph: string;
-  pid: number;
-  tid: number;
-  ts: number;
-  dur?: number;
-  tdur?: number;
-  args?: { name?: string };
 }
 
 /**

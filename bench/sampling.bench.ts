@@ -44,6 +44,7 @@ import type { PhaseResult } from './sampling/samplingPage.js';
 import { SOURCE_KINDS, type SourceKind } from './sampling/samplingKinds.js';
 import type { Implementation } from './sampling/samplingPage.js';
 import { exportBaseline } from './sampling/baselineTree.js';
+import { callScenario, type TraceEvent } from './sampling/pageScenario.js';
 
 const WIDTH = 1280;
 const HEIGHT = 720;
@@ -74,27 +75,6 @@ const BASELINE_FIRST = process.argv.includes('--baseline-first');
 const baselineKindsArg = process.argv.indexOf('--baseline-kinds');
 const BASELINE_KINDS: readonly string[] =
   baselineKindsArg > 0 ? process.argv[baselineKindsArg + 1]!.split(',') : ['xr-texture'];
-
-interface TraceEvent {
-  name: string;
-  ph: string;
-  pid: number;
-  tid: number;
-  ts: number;
-  dur?: number;
-  tdur?: number;
-  args?: { name?: string; data?: { message?: string } };
-}
-
-async function call<T>(page: Page, name: string, ...args: unknown[]): Promise<T> {
-  return page.evaluate(
-    ([n, a]) =>
-      (window as unknown as { scenarios: Record<string, (...x: unknown[]) => unknown> }).scenarios[n]!(
-        ...(a as unknown[]),
-      ),
-    [name, args] as const,
-  ) as Promise<T>;
-}
 
 /**
  * Runs `phase` under a Chromium trace; returns its result, each labelled callback's CPU ms, and
@@ -193,13 +173,13 @@ try {
   await page.waitForFunction(() => (window as unknown as { __pageReady?: boolean }).__pageReady === true);
   const version = harness.browser.version();
   const args = fixtureSamplingArgs(WIDTH, HEIGHT);
-  const info = await call<{ renderer: string; crossOriginIsolated: boolean }>(page, 'prepare', args);
+  const info = await callScenario<{ renderer: string; crossOriginIsolated: boolean }>(page, 'prepare', args);
   if (!info.crossOriginIsolated)
     throw new Error('the page is not cross-origin isolated: timers would be 100 µs coarse');
   const renderer = info.renderer;
-  if (BASELINE !== null) await call(page, 'loadBaseline', BASELINE.url);
+  if (BASELINE !== null) await callScenario(page, 'loadBaseline', BASELINE.url);
   const empty = await traced(harness, page, 'empty', () =>
-    call<PhaseResult>(page, 'runEmpty', FRAMES, 'empty'),
+    callScenario<PhaseResult>(page, 'runEmpty', FRAMES, 'empty'),
   );
   const baseline = median(empty.cpuMs);
   /** The main thread's other tasks per callback with nothing running (the browser's own). */
@@ -213,13 +193,13 @@ try {
   ): Promise<Record<string, unknown>> => {
     const label = `${kind}:${mode}${implementation === 'baseline' ? ':baseline' : ''}`;
     currentPhase = `${label}:warm-up`;
-    if (mode === 'naive') await call(page, 'runNaive', kind, WARMUP, 'warm-up');
+    if (mode === 'naive') await callScenario(page, 'runNaive', kind, WARMUP, 'warm-up');
     currentPhase = label;
     // The sampled phases warm up inside runPhase, with the pipeline they measure (untraced label).
     const { result, cpuMs, otherTasksCpuMs } = await traced(harness, page, label, () =>
       mode === 'naive'
-        ? call<PhaseResult>(page, 'runNaive', kind, FRAMES, label)
-        : call<PhaseResult>(page, 'runPhase', kind, mode, FRAMES, label, WARMUP, implementation),
+        ? callScenario<PhaseResult>(page, 'runNaive', kind, FRAMES, label)
+        : callScenario<PhaseResult>(page, 'runPhase', kind, mode, FRAMES, label, WARMUP, implementation),
     );
     const netCpu = cpuMs.map((c) => Math.max(0, c - baseline));
     const sampledFrames = sum(result.sampled);
@@ -326,7 +306,7 @@ try {
     };
   for (let round = 0; round < 5; round++)
     for (const implementation of Object.keys(startRuns) as Implementation[])
-      startRuns[implementation]!.push(await call(page, 'firstSubmits', implementation));
+      startRuns[implementation]!.push(await callScenario(page, 'firstSubmits', implementation));
   const samplerStart = Object.fromEntries(
     Object.entries(startRuns).map(([implementation, runs]) => [
       implementation,
@@ -339,7 +319,7 @@ try {
   );
   console.log(JSON.stringify({ samplerStart }));
   currentPhase = 'finish';
-  await call(page, 'finish');
+  await callScenario(page, 'finish');
   const result = {
     benchmark: 'sampling',
     command: `node --import tsx bench/sampling.bench.ts ${process.argv.slice(2).join(' ')}`.trim(),

@@ -132,7 +132,6 @@ export function makeAnalysisImage(
         rgb[a * 3 + 2] = bl;
       }
       if (
-        f === PIXEL_VALID &&
         roi &&
         (ax * b < roi.x || ay * b < roi.y || x1 > roi.x + roi.w || y1 > roi.y + roi.h)
       ) {

@@ -52,14 +52,11 @@ function referenceAnalysis(image: LinearImage, b: number, nearBlack: number, roi
         const mean = sum.map((s) => s / n);
         if (Math.min(...mean) < nearBlack) f = PIXEL_NEAR_BLACK;
         for (let c = 0; c < 3; c++) rgb[a * 3 + c] = mean[c]!;
-        // A near-black block is flagged near black even outside the region of interest.
-        if (
-          f === PIXEL_VALID &&
-          roi &&
-          (ax * b < roi.x || ay * b < roi.y || x1 > roi.x + roi.w || y1 > roi.y + roi.h)
-        )
-          f = PIXEL_OUTSIDE_ROI;
       }
+      // A block not wholly inside the region of interest is outside it, whatever its pixels
+      // (clipped, non-finite or near black): the image's shares are of the region's blocks.
+      if (roi && (ax * b < roi.x || ay * b < roi.y || x1 > roi.x + roi.w || y1 > roi.y + roi.h))
+        f = PIXEL_OUTSIDE_ROI;
       flag[a] = f;
     }
   }

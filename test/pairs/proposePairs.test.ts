@@ -291,6 +291,30 @@ describe('proposePairs: nothing to find', () => {
     expect(result.status).toBe('clipped');
   });
 
+  it('judges clipping inside the region of interest only', () => {
+    // The frame's left 70 % clipped (a bright sky), the right 30 % plain ground with no shadow: the
+    // whole image is mostly clipped, the region of interest (the right part) is not.
+    const scene = renderScene(
+      {
+        width: W,
+        height: H,
+        materialAt: () => CONCRETE,
+        shadowDistancePx: null,
+        penumbraPx: 4,
+        exposure: 3.8,
+        seed: 7,
+      },
+      [CONCRETE],
+    );
+    const { data } = scene.image;
+    const split = Math.round(0.7 * W);
+    for (let y = 0; y < H; y++)
+      for (let x = 0; x < split; x++) data.fill(1, 3 * (y * W + x), 3 * (y * W + x) + 3);
+    expect(proposePairs({ image: scene.image }).status).toBe('clipped');
+    const roi = { x: split, y: 0, w: W - split, h: H };
+    expect(proposePairs({ image: scene.image, regionOfInterest: roi }).status).toBe('no-shadow-found');
+  });
+
   it('says image-too-dark on a black image', () => {
     const data = new Float32Array(200 * 150 * 3);
     const result = proposePairs({ image: { width: 200, height: 150, data, clipThresholdLinear: 0.96 } });

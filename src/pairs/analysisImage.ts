@@ -131,10 +131,7 @@ export function makeAnalysisImage(
         rgb[a * 3 + 1] = g;
         rgb[a * 3 + 2] = bl;
       }
-      if (
-        roi &&
-        (ax * b < roi.x || ay * b < roi.y || x1 > roi.x + roi.w || y1 > roi.y + roi.h)
-      ) {
+      if (roi && (ax * b < roi.x || ay * b < roi.y || x1 > roi.x + roi.w || y1 > roi.y + roi.h)) {
         f = PIXEL_OUTSIDE_ROI;
       }
       flag[a] = f;

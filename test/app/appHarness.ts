@@ -3,7 +3,7 @@
  * Vite on the repository root + Debian's chromium, WebGL2 on SwiftShader) opening the demo page
  * at `/app/index.html`, and reading the page's `window.lumbra` (app/src/lumbraApi.ts).
  */
-import { readFileSync } from 'node:fs';
+import { copyFileSync, mkdirSync, readFileSync, writeFileSync } from 'node:fs';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { expect } from 'vitest';
@@ -118,4 +118,31 @@ export async function expectPlaybackGoesOnUntouched(
     await page.evaluate(() => document.querySelectorAll('img, script:not([type="module"]), b').length),
   ).toBe(0);
   expect(pageErrors).toEqual([]);
+}
+
+/** The sample's first `frames` frames as a recording folder under `dir`, its manifest changed by `edit`. */
+export function sampleRecordingFolder(
+  dir: string,
+  name: string,
+  frames: number,
+  edit: (m: RecordingManifest) => RecordingManifest,
+): string {
+  const sample = sampleManifest();
+  const manifest = edit({ ...sample, frames: sample.frames.slice(0, frames) });
+  const folder = join(dir, name);
+  mkdirSync(join(folder, 'frames'), { recursive: true });
+  writeFileSync(join(folder, 'recording.json'), JSON.stringify(manifest));
+  for (const f of manifest.frames) copyFileSync(join(SAMPLE_DIR, f.image!), join(folder, f.image!));
+  return folder;
+}
+
+/** Opens a recording folder in the page (#open-recording) and waits until it plays its `frames` frames. */
+export async function openRecordingFolder(page: Page, folder: string, frames: number): Promise<void> {
+  await page.locator('#open-recording').setInputFiles(folder);
+  await page.waitForFunction(
+    (count) =>
+      new RegExp(`^frame \\d+/${count} `).test(document.getElementById('frame-label')!.textContent ?? ''),
+    frames,
+    { timeout: 30_000 },
+  );
 }

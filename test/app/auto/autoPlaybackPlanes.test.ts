@@ -11,14 +11,19 @@
  * without planes the core's proposals on that frame hold thousands of wall pixels; with them, no
  * pixel of any rectangle Auto measures sees the wall, and all see the ground.
  */
-import { copyFileSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
 import { afterAll, beforeAll, describe, expect, it } from 'vitest';
-import type { RecordingManifest } from '../../../src/index.js';
 import { startBrowserHarness, type BrowserHarness } from '../../browser/harness.js';
-import { APP_VIEWPORT, appPath, SAMPLE_DIR, sampleManifest, waitForApi } from '../appHarness.js';
+import {
+  APP_VIEWPORT,
+  appPath,
+  openRecordingFolder,
+  sampleRecordingFolder,
+  waitForApi,
+} from '../appHarness.js';
 import { expectOfferOffTheWall, plainProposalsOnWall, WALL_POLYGON, type AutoOffer } from './lowWall.js';
 
 const FRAMES = 3;
@@ -50,24 +55,12 @@ describe('Auto in playback of a recording with planes', () => {
     expect(plain.status).toBe('ok');
     expect(plain.onWall).toBeGreaterThan(1000);
 
-    const sample = sampleManifest();
-    const manifest: RecordingManifest = {
+    const folder = sampleRecordingFolder(dir, 'planes', FRAMES, (sample) => ({
       ...sample,
       version: 3,
-      frames: sample.frames.slice(0, FRAMES),
       planes: [{ id: 'low-wall', polygon: WALL_POLYGON, orientation: 'vertical', source: 'test' }],
-    };
-    const folder = join(dir, 'planes');
-    mkdirSync(join(folder, 'frames'), { recursive: true });
-    writeFileSync(join(folder, 'recording.json'), JSON.stringify(manifest));
-    for (const f of manifest.frames) copyFileSync(join(SAMPLE_DIR, f.image!), join(folder, f.image!));
-    await page.locator('#open-recording').setInputFiles(folder);
-    await page.waitForFunction(
-      (count) =>
-        new RegExp(`^frame \\d/${count} `).test(document.getElementById('frame-label')!.textContent ?? ''),
-      FRAMES,
-      { timeout: 30_000 },
-    );
+    }));
+    await openRecordingFolder(page, folder, FRAMES);
     await page.evaluate(() => {
       window.lumbra!.pause();
       window.lumbra!.seek(0);

@@ -18,7 +18,7 @@
  * three.js Color (doubles). Not zero only because the two engines' Math.atan/acos may differ in
  * the last bit.
  */
-import { copyFileSync, mkdirSync, mkdtempSync, rmSync, writeFileSync } from 'node:fs';
+import { mkdtempSync, rmSync } from 'node:fs';
 import { tmpdir } from 'node:os';
 import { join } from 'node:path';
 import type { Page } from 'playwright-core';
@@ -35,8 +35,9 @@ import {
   APP_VIEWPORT,
   appPath,
   type LumbraEstimate,
-  SAMPLE_DIR,
+  openRecordingFolder,
   sampleManifest,
+  sampleRecordingFolder,
   waitForApi,
 } from '../appHarness.js';
 
@@ -96,33 +97,6 @@ function expectSame(actual: Vec3 | null, expected: Vec3): void {
   for (let c = 0; c < 3; c++) expect(Math.abs(actual![c]! - expected[c]!)).toBeLessThan(1e-9 * expected[c]!);
 }
 
-/** The sample's first `frames` frames as a recording folder under `dir`, its manifest changed by `edit`. */
-function sampleFolder(
-  dir: string,
-  name: string,
-  frames: number,
-  edit: (m: RecordingManifest) => RecordingManifest,
-): string {
-  const sample = sampleManifest();
-  const manifest = edit({ ...sample, frames: sample.frames.slice(0, frames) });
-  const folder = join(dir, name);
-  mkdirSync(join(folder, 'frames'), { recursive: true });
-  writeFileSync(join(folder, 'recording.json'), JSON.stringify(manifest));
-  for (const f of manifest.frames) copyFileSync(join(SAMPLE_DIR, f.image!), join(folder, f.image!));
-  return folder;
-}
-
-/** Opens a recording folder in the page and waits until it plays. */
-async function openFolder(page: Page, folder: string, frames: number): Promise<void> {
-  await page.locator('#open-recording').setInputFiles(folder);
-  await page.waitForFunction(
-    (count) =>
-      new RegExp(`^frame \\d+/${count} `).test(document.getElementById('frame-label')!.textContent ?? ''),
-    frames,
-    { timeout: 30_000 },
-  );
-}
-
 /** The sample as a recording whose frames would hold bounce light: no `app.light_transport`. */
 const withBounce = (m: RecordingManifest): RecordingManifest => {
   const { light_transport: _direct, ...app } = m.app!;
@@ -161,7 +135,11 @@ describe("the catcher takes the recording's planes' light", () => {
   it("with bounce light: E_occ at the object's foot as the core computes it, following the object", async () => {
     const manifest = withBounce(sampleManifest());
     expect(manifest.planes?.length).toBe(36);
-    await openFolder(page, sampleFolder(dir, 'bounce', BOUNCE_FRAMES, withBounce), BOUNCE_FRAMES);
+    await openRecordingFolder(
+      page,
+      sampleRecordingFolder(dir, 'bounce', BOUNCE_FRAMES, withBounce),
+      BOUNCE_FRAMES,
+    );
     // Where the app places the object: the recording's app.virtual_object_world.
     const foot = JSON.parse(String(manifest.app!['virtual_object_world'])) as Vec3;
     const first = await nextEstimate(page);
@@ -203,7 +181,7 @@ describe("the catcher takes the recording's planes' light", () => {
     );
     off.on('pageerror', (error) => errors.push(error.message));
     await waitForApi(off, "api.mode === 'playback' && api.frame >= 0");
-    await openFolder(off, join(dir, 'bounce'), BOUNCE_FRAMES);
+    await openRecordingFolder(off, join(dir, 'bounce'), BOUNCE_FRAMES);
     const seen = await nextEstimate(off);
     expect(seen.estimate.hasEstimate).toBe(true);
     expect(seen.occluderIrradiance).toBeNull();
@@ -213,11 +191,11 @@ describe("the catcher takes the recording's planes' light", () => {
   }, 180_000);
 
   it('a recording without planes: null, the plain catcher', async () => {
-    const folder = sampleFolder(dir, 'no-planes', 3, (m) => {
+    const folder = sampleRecordingFolder(dir, 'no-planes', 3, (m) => {
       const { planes: _planes, ...withoutPlanes } = withBounce(m);
       return { ...withoutPlanes, version: 2 };
     });
-    await openFolder(page, folder, 3);
+    await openRecordingFolder(page, folder, 3);
     const seen = await nextEstimate(page);
     expect(seen.estimate.hasEstimate).toBe(true);
     expect(seen.occluderIrradiance).toBeNull();

@@ -21,7 +21,7 @@ import { startBrowserHarness } from '../../test/browser/harness.js';
 import type { PageRender } from './augmentPage.js';
 import { CONFIGURATIONS, type SceneFacts } from './configurations.js';
 import { writeFigure, type FigurePanel } from './figure.js';
-import { augment, flipRows, luminance, readF32, type AugmentMeta } from './frames.js';
+import { augment, flipRows, luminance, pageObjectOf, readF32, type AugmentMeta } from './frames.js';
 import { lightOf } from './light.js';
 import { regions } from './score.js';
 
@@ -86,14 +86,7 @@ async function main(): Promise<void> {
         frameRgbaBase64: Buffer.from(flipRows(free, w, h)).toString('base64'),
         worldFromCamera: frame.camera.world_from_camera,
         focalYPx: frame.camera.intrinsics.fy,
-        object: {
-          center: object.center,
-          radiusM: object.radius_m,
-          albedo: object.albedo,
-          roughness: object.roughness,
-          metalness: object.metalness,
-          model: object.model,
-        },
+        object: pageObjectOf(object),
         render,
         daylight: {
           sunIrradiance: part === 'sun' ? light.sun : zero,

@@ -1,5 +1,5 @@
 /**
- * File and pixel helpers shared by the augmentation benchmark's scripts (run.ts,
+ * File and pixel helpers shared by the augmentation benchmark's scripts (run.ts, fig3.ts,
  * shadowBreakdown.ts): the render cache's float32 images, the frames' 8-bit RGBA, and one
  * augmentation drawn by the page.
  */
@@ -7,7 +7,7 @@ import { readFileSync } from 'node:fs';
 import sharp from 'sharp';
 import type { Page } from 'playwright-core';
 import type { Rgb } from '../../src/radiometry/rgb.js';
-import type { AugmentArgs, AugmentPageScenarios } from './augmentPage.js';
+import type { AugmentArgs, AugmentPageScenarios, PageObject } from './augmentPage.js';
 
 /** augment.json of one rendered scene (bench/scenes/lumbra_scenes/augment.py). */
 export interface AugmentMeta {
@@ -32,6 +32,18 @@ export interface AugmentMeta {
     sky: string;
   }[];
   free: { sun: string; sky: string };
+}
+
+/** A rendered object as the page draws it: the same material, in the page's field names. */
+export function pageObjectOf(object: AugmentMeta['objects'][number]): PageObject {
+  return {
+    center: object.center,
+    radiusM: object.radius_m,
+    albedo: object.albedo,
+    roughness: object.roughness,
+    metalness: object.metalness,
+    model: object.model,
+  };
 }
 
 export const luminance = (c: Readonly<Rgb>): number => 0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2];

@@ -25,9 +25,17 @@ import { frameSunDirectionWorld } from '../../src/recording/frameSun.js';
 import { pairMeasurements, samplePatches } from '../../src/recording/patchSamples.js';
 import { startBrowserHarness } from '../../test/browser/harness.js';
 import { machineDescription } from '../benchTools.js';
-import type { PageObject } from './augmentPage.js';
 import { CONFIGURATIONS, type SceneFacts } from './configurations.js';
-import { augment, combine, flipRows, luminance, readF32, rgba8, type AugmentMeta } from './frames.js';
+import {
+  augment,
+  combine,
+  flipRows,
+  luminance,
+  pageObjectOf,
+  readF32,
+  rgba8,
+  type AugmentMeta,
+} from './frames.js';
 import { lightOf } from './light.js';
 import { writeFigure, type FigurePanel } from './figure.js';
 import { writeReport } from './report.js';
@@ -158,14 +166,7 @@ async function main(): Promise<void> {
           );
           const shadowMask = new Uint8Array(readFileSync(join(dir, object.shadow_mask)));
           const region = regions(width, height, coverage, shadowMask);
-          const pageObject: PageObject = {
-            center: object.center,
-            radiusM: object.radius_m,
-            albedo: object.albedo,
-            roughness: object.roughness,
-            metalness: object.metalness,
-            model: object.model,
-          };
+          const pageObject = pageObjectOf(object);
           for (const config of configs) {
             const daylight = lightOf(config, measured, sun, image, facts, eSun, eSky, {
               image,

@@ -24,9 +24,9 @@ import { linearToSrgb, SRGB8_TO_LINEAR } from '../../src/radiometry/srgb.js';
 import { frameSunDirectionWorld } from '../../src/recording/frameSun.js';
 import { pairMeasurements, samplePatches } from '../../src/recording/patchSamples.js';
 import { startBrowserHarness } from '../../test/browser/harness.js';
-import type { AugmentArgs, PageObject, PageRender } from './augmentPage.js';
+import type { AugmentArgs, PageRender } from './augmentPage.js';
 import { CONFIGURATIONS, type SceneFacts } from './configurations.js';
-import { augment, flipRows, luminance, readF32, rgba8, type AugmentMeta } from './frames.js';
+import { augment, flipRows, luminance, pageObjectOf, readF32, rgba8, type AugmentMeta } from './frames.js';
 import { lightOf } from './light.js';
 import { regions, type Regions } from './score.js';
 
@@ -234,14 +234,7 @@ async function main(): Promise<void> {
           truthSkyBounce[i] = before > 0 ? ((shareT[i]! - shareG[i]!) * b[i]!) / before : 0;
         }
         const parts = `bounce sun t/m ${meanY(truthSunBounce, region).toFixed(3)}/${meanY(bounceSun, region).toFixed(3)} sky+gnd t/m ${meanY(truthSkyBounce, region).toFixed(3)}/${(meanY(bounceLit, region) - meanY(bounceSun, region)).toFixed(3)}`;
-        const pageObject: PageObject = {
-          center: object.center,
-          radiusM: object.radius_m,
-          albedo: object.albedo,
-          roughness: object.roughness,
-          metalness: object.metalness,
-          model: object.model,
-        };
+        const pageObject = pageObjectOf(object);
         const render = lumbra.render as PageRender;
         const args = (frameRgbaBase64: string, sunE: Rgb, skyE: Rgb): AugmentArgs => ({
           width: w,
